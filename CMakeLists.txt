@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.22)
+project(tessera VERSION 0.1.0 LANGUAGES CXX)
+
+# Options default on only when Tessera is the top-level project (fmt's habit),
+# so a parent project that adds it as a subdirectory gets just the library.
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" TESSERA_TOP_LEVEL)
+option(TESSERA_BUILD_APP "Build the tessera command-line tool" ${TESSERA_TOP_LEVEL})
+option(TESSERA_BUILD_TESTS "Build the unit tests" ${TESSERA_TOP_LEVEL})
+option(TESSERA_BUILD_BENCH "Build the Google Benchmark programs" ${TESSERA_TOP_LEVEL})
+option(TESSERA_INSTALL "Generate the install target" ${TESSERA_TOP_LEVEL})
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(glm CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings travel as an INTERFACE target, never as directory-wide flags.
+add_library(tessera_warnings INTERFACE)
+target_compile_options(tessera_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers>)
+
+add_library(tessera STATIC)
+add_library(tessera::tessera ALIAS tessera)
+target_compile_features(tessera PUBLIC cxx_std_20)
+set_target_properties(tessera PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
+target_include_directories(tessera PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tessera>)
+target_link_libraries(tessera
+  PUBLIC glm::glm TBB::tbb
+  PRIVATE OpenEXR::OpenEXR TinyGLTF::TinyGLTF PNG::PNG Threads::Threads
+          $<BUILD_INTERFACE:tessera_warnings>)
+
+include(GNUInstallDirs)
+add_subdirectory(core)
+add_subdirectory(gbuffer)
+add_subdirectory(lighting)
+
+if(TESSERA_BUILD_APP)
+  add_subdirectory(app)
+endif()
+
+if(TESSERA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest CONFIG REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(TESSERA_BUILD_BENCH)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+if(TESSERA_INSTALL)
+  include(CMakePackageConfigHelpers)
+  foreach(dir core gbuffer lighting)
+    install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tessera/${dir}
+            FILES_MATCHING PATTERN "*.h")
+  endforeach()
+  install(TARGETS tessera EXPORT tesseraTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT tesseraTargets NAMESPACE tessera::
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
+  configure_package_config_file(cmake/tesseraConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/tesseraConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/tesseraConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/tesseraConfig.cmake
+                ${PROJECT_BINARY_DIR}/tesseraConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
+endif()

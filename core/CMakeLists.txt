@@ -1,0 +1,11 @@
+target_sources(tessera PRIVATE
+  atomic_file.cpp
+  exr_output.cpp
+  frame_camera.cpp
+  gltf_loader.cpp
+  mesh_normals.cpp
+  png_output.cpp
+  progress.cpp
+  render.cpp
+  stats_json.cpp
+)

@@ -1,0 +1,55 @@
+// The scene: what a glTF file (or a caller building one in code) hands the
+// renderer. Meshes stay in their own object space and are placed by
+// instances, so a mesh used by many nodes is stored once.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/light.h"
+#include "core/material.h"
+#include "core/math.h"
+
+namespace tessera {
+
+// One triangle list in object space (a glTF primitive of mode TRIANGLES).
+struct Mesh {
+  std::string name;
+  std::vector<Vec3> positions;
+  std::vector<Vec3> normals;    // one per position; computed when the file has none
+  std::vector<Vec2> texcoords;  // TEXCOORD_0, one per position, or empty
+  std::vector<uint32_t> indices;  // three per triangle, counter-clockwise front faces
+  uint32_t material = 0;  // index into Scene::materials
+
+  size_t triangleCount() const { return indices.size() / 3; }
+};
+
+// A mesh placed in the world by its node's composed matrix.
+struct MeshInstance {
+  uint32_t mesh = 0;
+  Mat4 object_to_world{1.0f};
+};
+
+struct Scene {
+  std::string name;
+  std::vector<Mesh> meshes;
+  std::vector<MeshInstance> instances;
+  std::vector<Material> materials;
+  std::vector<Light> lights;  // ambient lights included; they add to ambient
+  Vec3 ambient{0.0f};  // La_scene, the global ambient light
+  std::optional<Camera> camera;  // none: the renderer frames the scene (SCENES.md)
+
+  size_t triangleCount() const {
+    size_t n = 0;
+    for (const MeshInstance& inst : instances) n += meshes[inst.mesh].triangleCount();
+    return n;
+  }
+};
+
+// Area-weighted vertex normals (SCENES.md: "Missing normals are computed").
+void computeVertexNormals(Mesh& mesh);
+
+}  // namespace tessera
