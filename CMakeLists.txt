@@ -18,6 +18,7 @@ find_package(TBB CONFIG REQUIRED)
 find_package(OpenEXR CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(PNG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
 # Warnings travel as an INTERFACE target, never as directory-wide flags.
@@ -35,6 +36,7 @@ target_include_directories(tessera PUBLIC
 target_link_libraries(tessera
   PUBLIC glm::glm TBB::tbb
   PRIVATE OpenEXR::OpenEXR TinyGLTF::TinyGLTF PNG::PNG Threads::Threads
+          nlohmann_json::nlohmann_json
           $<BUILD_INTERFACE:tessera_warnings>)
 
 include(GNUInstallDirs)

@@ -2,6 +2,7 @@ target_sources(tessera PRIVATE
   atomic_file.cpp
   exr_output.cpp
   frame_camera.cpp
+  frame_output.cpp
   gltf_loader.cpp
   mesh_normals.cpp
   png_output.cpp

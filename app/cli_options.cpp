@@ -1,0 +1,222 @@
+#include "app/cli_options.h"
+
+#include <charconv>
+#include <cmath>
+#include <string_view>
+
+namespace tessera::cli {
+namespace {
+
+Error usage(const std::string& message) { return makeError(ErrorKind::Usage, message); }
+
+std::vector<std::string> splitCommas(const std::string& s) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = s.find(',', start);
+    out.push_back(s.substr(start, comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+Expected<int> parseInt(const std::string& option, const std::string& text) {
+  int value = 0;
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end)
+    return usage(option + " expects an integer, got '" + text + "'");
+  return value;
+}
+
+Expected<float> parseFloat(const std::string& option, const std::string& text) {
+  try {
+    size_t used = 0;
+    const float v = std::stof(text, &used);
+    if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
+    return v;
+  } catch (const std::exception&) {
+    return usage(option + " expects a number, got '" + text + "'");
+  }
+}
+
+}  // namespace
+
+std::string mainHelp() {
+  return R"(tessera: a tile-based, multithreaded, deferred CPU rasterizer (Phong lighting)
+
+usage:
+  tessera render SCENE.gltf|SCENE.glb -o OUT.exr [options]   render a frame
+  tessera render --help                                      options of render
+  tessera --help | --version
+
+exit codes:
+  0 success, 2 usage error, 3 scene error, 4 output error, 5 resource limit
+)";
+}
+
+std::string renderHelp() {
+  return R"(usage: tessera render SCENE.gltf|SCENE.glb -o OUT.exr [options]
+
+output:
+  -o, --output OUT.exr     linear float OpenEXR: R,G,B,A plus the AOVs asked for
+  --png OUT.png            sRGB 8-bit display image of the beauty
+  --exposure E             PNG = beauty * 2^E before sRGB encoding (default 0)
+  --aov LIST               comma list of z,normal,position,albedo (EXR channels
+                           Z, N.X/N.Y/N.Z, P.X/P.Y/P.Z, albedo.R/G/B)
+  --stats STATS.json       counts and stage timings as JSON
+  --quiet                  no progress on stderr
+
+image and threads:
+  --width W, --height H    image size (default 1920x1080; one alone follows the
+                           camera's aspect ratio)
+  --threads N              worker threads (default: every core)
+  --tile S                 raster tile size in pixels, 8..1024 (default 64)
+
+shading (see SHADING.md):
+  --shading LIST           comma list of phong,gouraud,flat,toon (default phong);
+                           several variants rasterize once and write
+                           OUT.<variant>.exr (and .png) each
+  --specular phong|blinn   specular model (default phong)
+  --blinn-scale K          Blinn-Phong exponent = K * shininess (default 4)
+  --ambient seed|gl        per-light ambient unattenuated (seed, default) or
+                           attenuated like fixed-function OpenGL (gl)
+  --toon-bands N           toon diffuse levels (default 4)
+  --outline-width N        toon outline width in pixels, 0 for none (default 1)
+
+scene:
+  --scene N                render scene N of the file (default: its default scene)
+  --no-default-lights      do not add the default light rig to a scene without lights
+
+exit codes:
+  0 success, 2 usage error, 3 scene error, 4 output error, 5 resource limit
+)";
+}
+
+std::filesystem::path variantPath(const std::filesystem::path& path, std::string_view variant) {
+  std::filesystem::path out = path;
+  const std::string ext = path.extension().string();
+  out.replace_extension(std::string(".") + std::string(variant) + ext);
+  return out;
+}
+
+Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
+  Parsed parsed;
+  if (args.empty()) return usage("no command given; try 'tessera --help'");
+  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") return parsed;
+  if (args[0] == "--version") {
+    parsed.command = Command::Version;
+    return parsed;
+  }
+  if (args[0] != "render") return usage("unknown command '" + args[0] + "'; try 'tessera --help'");
+  parsed.command = Command::Render;
+  RenderOptions& o = parsed.render;
+  RenderSettings& s = o.settings;
+  bool have_output = false;
+
+  for (size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      parsed.command = Command::RenderHelp;
+      return parsed;
+    }
+    if (a == "--quiet") {
+      o.quiet = true;
+      continue;
+    }
+    if (a == "--no-default-lights") {
+      s.default_lights = false;
+      continue;
+    }
+    if (a.size() > 1 && a[0] == '-') {
+      static const std::vector<std::string> kValued = {
+          "-o", "--output", "--png", "--width", "--height", "--threads", "--tile",
+          "--shading", "--specular", "--blinn-scale", "--ambient", "--aov", "--exposure",
+          "--stats", "--toon-bands", "--outline-width", "--scene"};
+      bool known = false;
+      for (const std::string& k : kValued) known = known || k == a;
+      if (!known) return usage("unknown option '" + a + "'; try 'tessera render --help'");
+      if (i + 1 >= args.size()) return usage(a + " expects a value");
+      const std::string& v = args[++i];
+      if (a == "-o" || a == "--output") {
+        o.exr = v;
+        have_output = true;
+      } else if (a == "--png") {
+        o.png = v;
+      } else if (a == "--stats") {
+        o.stats = v;
+      } else if (a == "--width" || a == "--height" || a == "--threads" || a == "--tile" ||
+                 a == "--toon-bands" || a == "--outline-width" || a == "--scene") {
+        Expected<int> n = parseInt(a, v);
+        if (!n) return n.error();
+        if (a == "--width") s.width = *n;
+        if (a == "--height") s.height = *n;
+        if (a == "--threads") s.threads = *n;
+        if (a == "--tile") s.tile_size = *n;
+        if (a == "--toon-bands") s.shading.toon.bands = *n;
+        if (a == "--outline-width") s.shading.toon.outline_width = *n;
+        if (a == "--scene") {
+          if (*n < 0) return usage("--scene expects a scene index >= 0");
+          o.scene_index = *n;
+        }
+        if ((a == "--width" || a == "--height") && *n <= 0)
+          return usage(a + " must be positive, got " + v);
+        if (a == "--threads" && *n <= 0) return usage("--threads must be positive, got " + v);
+      } else if (a == "--blinn-scale" || a == "--exposure") {
+        Expected<float> f = parseFloat(a, v);
+        if (!f) return f.error();
+        if (a == "--blinn-scale") s.shading.blinn_scale = *f;
+        if (a == "--exposure") o.exposure = *f;
+      } else if (a == "--shading") {
+        s.variants.clear();
+        for (const std::string& name : splitCommas(v)) {
+          std::optional<ShadingVariant> var = parseVariant(name);
+          if (!var)
+            return usage("unknown shading variant '" + name +
+                         "' (expected phong, gouraud, flat or toon)");
+          for (ShadingVariant existing : s.variants) {
+            if (existing == *var) return usage("shading variant '" + name + "' given twice");
+          }
+          s.variants.push_back(*var);
+        }
+      } else if (a == "--specular") {
+        if (v == "phong") {
+          s.shading.specular = SpecularModel::Phong;
+        } else if (v == "blinn") {
+          s.shading.specular = SpecularModel::BlinnPhong;
+        } else {
+          return usage("unknown specular model '" + v + "' (expected phong or blinn)");
+        }
+      } else if (a == "--ambient") {
+        if (v == "seed") {
+          s.shading.ambient = AmbientMode::Seed;
+        } else if (v == "gl") {
+          s.shading.ambient = AmbientMode::OpenGL;
+        } else {
+          return usage("unknown ambient mode '" + v + "' (expected seed or gl)");
+        }
+      } else if (a == "--aov") {
+        o.aovs.clear();
+        for (const std::string& name : splitCommas(v)) {
+          std::optional<Aov> aov = parseAov(name);
+          if (!aov)
+            return usage("unknown AOV '" + name + "' (expected z, normal, position or albedo)");
+          o.aovs.push_back(*aov);
+        }
+      }
+      continue;
+    }
+    if (!o.scene.empty()) return usage("more than one scene given: '" + a + "'");
+    o.scene = a;
+  }
+  if (o.scene.empty()) return usage("render needs a scene file; try 'tessera render --help'");
+  if (!have_output) return usage("render needs an output file: -o OUT.exr");
+  if (o.exr.extension() != ".exr")
+    return usage(o.exr.string() + ": the output file must end in .exr");
+  if (o.png && o.png->extension() != ".png")
+    return usage(o.png->string() + ": the --png file must end in .png");
+  return parsed;
+}
+
+}  // namespace tessera::cli

@@ -1,0 +1,44 @@
+// The tessera command line, parsed into options (no I/O here, so it can be
+// tested alone).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/frame_output.h"
+#include "core/render.h"
+
+namespace tessera::cli {
+
+struct RenderOptions {
+  std::filesystem::path scene;
+  std::filesystem::path exr;
+  std::optional<std::filesystem::path> png;
+  std::optional<std::filesystem::path> stats;
+  RenderSettings settings;
+  std::vector<Aov> aovs;
+  float exposure = 0.0f;
+  int scene_index = -1;
+  bool quiet = false;
+};
+
+enum class Command { Help, RenderHelp, Version, Render };
+
+struct Parsed {
+  Command command = Command::Help;
+  RenderOptions render;
+};
+
+// ErrorKind::Usage with a one-line message on bad arguments.
+Expected<Parsed> parseCommandLine(const std::vector<std::string>& args);
+
+std::string mainHelp();
+std::string renderHelp();
+
+// OUT.exr -> OUT.<variant>.exr when several variants are written.
+std::filesystem::path variantPath(const std::filesystem::path& path, std::string_view variant);
+
+}  // namespace tessera::cli

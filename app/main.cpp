@@ -1,0 +1,97 @@
+// tessera: the command-line tool. Parses arguments, loads the scene,
+// renders every variant asked for from one raster pass, writes the files.
+// Messages are one line on stderr; the exit code says what failed.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <OpenEXR/ImfThreading.h>
+
+#include "app/cli_options.h"
+#include "core/frame_output.h"
+#include "core/gltf_loader.h"
+#include "core/render.h"
+#include "core/stats_json.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+int fail(const tessera::Error& e) {
+  std::fprintf(stderr, "tessera: %s\n", e.message.c_str());
+  return static_cast<int>(e.kind);
+}
+
+int runRender(const tessera::cli::RenderOptions& options) {
+  using namespace tessera;
+  const auto t_total = Clock::now();
+  StageTimings timings;
+
+  auto t0 = Clock::now();
+  Expected<LoadedScene> loaded = loadGltf(options.scene, LoadOptions{options.scene_index});
+  if (!loaded) return fail(loaded.error());
+  timings.load = msSince(t0);
+  if (!options.quiet) {
+    for (const std::string& w : loaded->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  }
+
+  Progress progress(!options.quiet);
+  RenderSettings settings = options.settings;
+  settings.progress = &progress;
+  Expected<Frame> frame = render(loaded->scene, settings);
+  if (!frame) return fail(frame.error());
+  if (!options.quiet) {
+    for (const std::string& w : frame->warnings)
+      std::fprintf(stderr, "warning: %s: %s\n", options.scene.string().c_str(), w.c_str());
+  }
+
+  // OpenEXR compresses lines on its own threads; give it the same count.
+  Imf::setGlobalThreadCount(frame->stats.threads);
+  t0 = Clock::now();
+  const bool several = frame->images.size() > 1;
+  for (const VariantImage& vi : frame->images) {
+    const std::string_view name = variantName(vi.variant);
+    const auto exr = several ? cli::variantPath(options.exr, name) : options.exr;
+    if (Status s = writeFrameExr(exr, vi.image, frame->gbuffer, options.aovs); !s)
+      return fail(s.error());
+    if (options.png) {
+      const auto png = several ? cli::variantPath(*options.png, name) : *options.png;
+      if (Status s = writeFramePng(png, vi.image, options.exposure); !s) return fail(s.error());
+    }
+  }
+  timings.write = msSince(t0);
+  timings.total = msSince(t_total);
+  if (options.stats) {
+    const std::string json = statsJson(frame->stats, timings, options.scene.string());
+    if (Status s = writeStatsJson(*options.stats, json); !s) return fail(s.error());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace tessera::cli;
+  std::vector<std::string> args(argv + 1, argv + argc);
+  tessera::Expected<Parsed> parsed = parseCommandLine(args);
+  if (!parsed) return fail(parsed.error());
+  switch (parsed->command) {
+    case Command::Help:
+      std::fputs(mainHelp().c_str(), stdout);
+      return 0;
+    case Command::RenderHelp:
+      std::fputs(renderHelp().c_str(), stdout);
+      return 0;
+    case Command::Version:
+      std::puts("tessera 0.1.0");
+      return 0;
+    case Command::Render:
+      return runRender(parsed->render);
+  }
+  return 0;
+}

@@ -1,0 +1,25 @@
+// A linear RGBA float image, planar (one plane per channel), row 0 at the top.
+#pragma once
+
+#include <vector>
+
+#include <tbb/cache_aligned_allocator.h>
+
+namespace tessera {
+
+struct RgbaImage {
+  int width = 0, height = 0;
+  std::vector<float, tbb::cache_aligned_allocator<float>> r, g, b, a;
+
+  RgbaImage() = default;
+  RgbaImage(int w, int h) : width(w), height(h) {
+    const size_t n = size_t(w) * size_t(h);
+    r.assign(n, 0.0f);
+    g.assign(n, 0.0f);
+    b.assign(n, 0.0f);
+    a.assign(n, 0.0f);
+  }
+  size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
+};
+
+}  // namespace tessera

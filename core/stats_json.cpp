@@ -1,0 +1,45 @@
+#include "core/stats_json.h"
+
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+
+namespace tessera {
+
+std::string statsJson(const RenderStats& s, const StageTimings& t,
+                      const std::string& scene_path) {
+  nlohmann::ordered_json j;
+  j["scene"] = scene_path;
+  j["width"] = s.width;
+  j["height"] = s.height;
+  j["threads"] = s.threads;
+  j["tile_size"] = s.tile_size;
+  j["triangles_in"] = s.triangles_in;
+  j["triangles_drawn"] = s.triangles_drawn;
+  j["triangles_invalid"] = s.triangles_invalid;
+  j["triangles_culled"] = s.triangles_culled;
+  j["triangles_degenerate"] = s.triangles_degenerate;
+  j["triangles_outside"] = s.triangles_outside;
+  j["triangles_clipped"] = s.triangles_clipped;
+  j["lights"] = s.lights;
+  j["timings_ms"] = {{"load", t.load},
+                     {"gbuffer", s.gbuffer_ms},
+                     {"lighting", s.lighting_ms},
+                     {"post", s.post_ms},
+                     {"write", t.write},
+                     {"total", t.total}};
+  j["gbuffer_detail_ms"] = {{"vertex", s.vertex_ms}, {"bin", s.bin_ms}, {"raster", s.raster_ms}};
+  return j.dump(2) + "\n";
+}
+
+Status writeStatsJson(const std::filesystem::path& path, const std::string& json) {
+  Expected<AtomicFile> file = AtomicFile::create(path);
+  if (!file) return file.error();
+  if (std::fwrite(json.data(), 1, json.size(), file->stream()) != json.size())
+    return file->error("write failed");
+  return file->commit();
+}
+
+}  // namespace tessera

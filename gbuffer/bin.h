@@ -1,0 +1,55 @@
+// Binning: the handoff between triangle setup and tile rasterization.
+//
+// Primitives are processed in fixed chunks of kTrianglesPerChunk (in
+// parallel, one chunk per task); each chunk clips, sets up and bins its
+// triangles into its own per-tile lists, stored compressed (one offsets
+// array per chunk). A tile then walks the chunks in order, so every pixel
+// sees its triangles in draw order whatever the thread count: no locks, and
+// a deterministic frame.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gbuffer/frame_geometry.h"
+#include "gbuffer/setup.h"
+
+namespace tessera::raster {
+
+struct TileGrid {
+  int width = 0, height = 0;  // image
+  int tile_size = 64;
+  int tiles_x = 0, tiles_y = 0;
+  TileGrid() = default;
+  TileGrid(int w, int h, int tile);
+  int tileCount() const { return tiles_x * tiles_y; }
+};
+
+struct ChunkBins {
+  std::vector<TriangleSetup> setups;   // in draw order
+  std::vector<uint32_t> tile_offsets;  // tileCount() + 1: setups of tile t are
+  std::vector<uint32_t> entries;       //   entries[tile_offsets[t] .. tile_offsets[t+1])
+};
+
+// What binning counted, per primitive.
+struct BinStats {
+  uint64_t triangles_in = 0;
+  uint64_t triangles_drawn = 0;      // at least one sample-sized piece set up
+  uint64_t triangles_invalid = 0;    // NaN or infinite coordinates
+  uint64_t triangles_culled = 0;     // back faces of single-sided materials
+  uint64_t triangles_degenerate = 0; // zero area after snapping
+  uint64_t triangles_outside = 0;    // clipped away or between samples
+  uint64_t triangles_clipped = 0;    // needed the clipper
+  void add(const BinStats& o);
+};
+
+struct BinnedFrame {
+  TileGrid grid;
+  std::vector<ChunkBins> chunks;
+  BinStats stats;
+};
+
+// Runs in parallel inside the caller's task arena.
+BinnedFrame binTriangles(const FrameGeometry& geometry, const TileGrid& grid);
+
+}  // namespace tessera::raster

@@ -1,0 +1,29 @@
+// Clipping in homogeneous clip space (core/frame_camera.h's reversed-Z
+// convention), Sutherland-Hodgman against the near and far planes and the
+// four guard-band planes (gbuffer/limits.h). Clipping to the guard band
+// rather than the viewport keeps most triangles unclipped while bounding
+// every coordinate the fixed-point setup sees.
+#pragma once
+
+#include "core/math.h"
+
+namespace tessera::raster {
+
+// A triangle clipped by six planes has at most 3 + 6 vertices.
+inline constexpr int kMaxClippedVertices = 9;
+
+struct ClipPlanes {
+  Vec4 planes[6];  // inside where dot(plane, v) >= 0
+  static ClipPlanes forImage(int width, int height);
+};
+
+enum class ClipResult { Inside, Outside, Clipped };
+
+// Bit i set when the vertex lies outside plane i.
+unsigned outcode(const ClipPlanes& planes, const Vec4& v);
+
+// Clips a triangle; writes the polygon (a convex fan, in order) to out and
+// returns its vertex count (0 when nothing is left).
+int clipTriangle(const ClipPlanes& planes, const Vec4 in[3], Vec4 out[kMaxClippedVertices]);
+
+}  // namespace tessera::raster

@@ -1,0 +1,26 @@
+#include "gbuffer/gbuffer.h"
+
+namespace tessera {
+
+void GBuffer::allocate(int w, int h, bool with_gouraud) {
+  width = w;
+  height = h;
+  const size_t n = pixelCount();
+  depth.assign(n, -1.0f);
+  visibility.assign(n, kNoPrimitive);
+  view_depth.assign(n, kInfinity);
+  position.resize(n, 0.0f);
+  normal.resize(n, 0.0f);
+  ka.resize(n, 0.0f);
+  kd.resize(n, 0.0f);
+  ks.resize(n, 0.0f);
+  ke.resize(n, 0.0f);
+  shininess.assign(n, 0.0f);
+  if (with_gouraud) {
+    gouraud.resize(n, 0.0f);
+  } else {
+    gouraud = Plane3{};
+  }
+}
+
+}  // namespace tessera

@@ -1,0 +1,25 @@
+// Tile rasterization: one tile's binned triangles into the G-buffer's depth
+// and visibility planes. A tile is rasterized by one thread at a time, so
+// no pixel is ever locked. This is the scalar reference walk: fixed-point
+// edge functions stepped per pixel, the top-left rule, a depth test on
+// reversed Z (greater is nearer; ties keep the earlier triangle).
+#pragma once
+
+#include "gbuffer/bin.h"
+#include "gbuffer/gbuffer.h"
+
+namespace tessera::raster {
+
+// Pixel rectangle [x0, x1) x [y0, y1) of tile t.
+struct TileRect {
+  int x0, y0, x1, y1;
+};
+TileRect tileRect(const TileGrid& grid, int tile);
+
+// Rasterizes one triangle over the part of it inside rect.
+void rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& gbuffer);
+
+// Rasterizes every chunk's triangles binned to tile t, in draw order.
+void rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer);
+
+}  // namespace tessera::raster

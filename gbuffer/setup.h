@@ -1,0 +1,44 @@
+// Triangle setup: one clipped triangle snapped to the fixed-point grid
+// (gbuffer/limits.h), oriented, its edge functions' top-left biases and its
+// depth plane computed once, for every tile it lands in.
+//
+// Screen space has x to the right and y down, pixel (x, y) covering
+// [x, x+1) x [y, y+1) with its sample at the centre. An edge function
+//   E_ab(p) = (b.x - a.x)(p.y - a.y) - (b.y - a.y)(p.x - a.x)
+// is positive inside a triangle whose signed area E_01(v2) is positive; the
+// setup reorders vertices so that holds. Counter-clockwise triangles in NDC
+// (glTF front faces) have negative area in screen space, because y flips.
+#pragma once
+
+#include <cstdint>
+
+#include "core/math.h"
+
+namespace tessera::raster {
+
+struct TriangleSetup {
+  int32_t x[3], y[3];     // vertices, 1/256 pixel, positive orientation
+  int32_t bias[3];        // 0 for a top or left edge (inclusive), -1 otherwise
+  int32_t min_x, min_y;   // pixel bounding box, inclusive, clamped to the image
+  int32_t max_x, max_y;
+  float depth0;           // reversed-Z depth at (x0f, y0f)
+  float depth_dx, depth_dy;  // depth gradient per pixel
+  float x0f, y0f;         // vertex 0 in pixels
+  uint32_t visibility;    // primitive id | kBackFaceBit
+};
+
+enum class SetupResult { Ok, Degenerate, BackFaceCulled, Empty };
+
+// v are clip-space vertices (w > 0, inside the guard band), in the
+// primitive's counter-clockwise front-face order.
+SetupResult setupTriangle(const Vec4 v[3], int width, int height, bool cull_back_faces,
+                          uint32_t primitive, TriangleSetup& out);
+
+// An edge from a to b is a top edge (horizontal, interior below) or a left
+// edge (interior to its right): samples exactly on it are inside.
+inline bool isTopLeftEdge(int32_t ax, int32_t ay, int32_t bx, int32_t by) {
+  const int32_t dx = bx - ax, dy = by - ay;
+  return dy < 0 || (dy == 0 && dx > 0);
+}
+
+}  // namespace tessera::raster
