@@ -5,6 +5,7 @@ target_sources(tessera PRIVATE
   frame_output.cpp
   gltf_loader.cpp
   mesh_normals.cpp
+  plane.cpp
   png_output.cpp
   progress.cpp
   render.cpp

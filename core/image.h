@@ -3,13 +3,13 @@
 
 #include <vector>
 
-#include <tbb/cache_aligned_allocator.h>
+#include "core/plane.h"
 
 namespace tessera {
 
 struct RgbaImage {
   int width = 0, height = 0;
-  std::vector<float, tbb::cache_aligned_allocator<float>> r, g, b, a;
+  Plane<float> r, g, b, a;
 
   RgbaImage() = default;
   RgbaImage(int w, int h) : width(w), height(h) {

@@ -19,7 +19,7 @@ void GBuffer::allocate(int w, int h, bool with_gouraud) {
   if (with_gouraud) {
     gouraud.resize(n, 0.0f);
   } else {
-    gouraud = Plane3{};
+    gouraud = Plane3{};  // frees the planes
   }
 }
 

@@ -24,14 +24,10 @@
 #include <cstdint>
 #include <vector>
 
-#include <tbb/cache_aligned_allocator.h>
-
 #include "core/math.h"
+#include "core/plane.h"
 
 namespace tessera {
-
-template <class T>
-using Plane = std::vector<T, tbb::cache_aligned_allocator<T>>;
 
 struct Plane3 {
   Plane<float> x, y, z;
