@@ -1,0 +1,23 @@
+include(GoogleTest)
+
+add_executable(tessera_tests
+  test_cli.cpp
+  test_clip.cpp
+  test_default_scene.cpp
+  test_gltf_loader.cpp
+  test_image_output.cpp
+  test_light_terms.cpp
+  test_raster_coverage.cpp
+  test_render_closed_form.cpp
+)
+target_link_libraries(tessera_tests PRIVATE tessera::tessera GTest::gtest GTest::gtest_main
+                      OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json tessera_warnings)
+target_compile_definitions(tessera_tests PRIVATE
+  TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TESSERA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  $<$<TARGET_EXISTS:tessera_cli>:TESSERA_CLI_PATH="$<TARGET_FILE:tessera_cli>">)
+# The CLI tests run the tool itself.
+if(TARGET tessera_cli)
+  add_dependencies(tessera_tests tessera_cli)
+endif()
+gtest_discover_tests(tessera_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,166 @@
+// The tessera command line, run as a user would: exit codes, one-line
+// messages on stderr, and the files it writes (or must not write).
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+#ifndef TESSERA_CLI_PATH
+#define TESSERA_CLI_PATH ""
+#endif
+
+const char* kRoom = TESSERA_SOURCE_DIR "/assets/default/room.gltf";
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (std::string(TESSERA_CLI_PATH).empty()) GTEST_SKIP() << "the CLI is not built";
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() / ("tessera-cli-" + std::to_string(rd()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+
+  CliRun run(const std::string& args) {
+    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+    const std::string cmd = std::string("'") + TESSERA_CLI_PATH + "' " + args + " >'" +
+                            out.string() + "' 2>'" + err.string() + "' </dev/null";
+    const int status = std::system(cmd.c_str());
+    CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // Files in the test folder (the run's own stdout/stderr captures removed).
+  size_t fileCount() const {
+    return size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+  }
+
+  fs::path dir_;
+};
+
+bool isOneLine(const std::string& s) {
+  return !s.empty() && s.back() == '\n' && s.find('\n') == s.size() - 1;
+}
+
+TEST_F(Cli, HelpListsCommandsAndExitCodes) {
+  CliRun r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("tessera render"), std::string::npos);
+  EXPECT_NE(r.out.find("exit codes"), std::string::npos);
+  CliRun rh = run("render --help");
+  EXPECT_EQ(rh.code, 0);
+  for (const char* opt : {"--png", "--width", "--height", "--threads", "--tile", "--shading",
+                          "--specular", "--aov", "--exposure", "--stats", "--quiet"}) {
+    EXPECT_NE(rh.out.find(opt), std::string::npos) << opt;
+  }
+}
+
+TEST_F(Cli, RefusesBadArgumentsWithUsageExitAndOneLine) {
+  const std::string out = path("o.exr");
+  const std::string cases[] = {
+      "",
+      "frobnicate",
+      "render",
+      std::string("render ") + kRoom,
+      std::string("render ") + kRoom + " -o " + out + " --frobnicate",
+      std::string("render ") + kRoom + " -o " + out + " --width 0",
+      std::string("render ") + kRoom + " -o " + out + " --width -5",
+      std::string("render ") + kRoom + " -o " + out + " --width abc",
+      std::string("render ") + kRoom + " -o " + out + " --height 100000",
+      std::string("render ") + kRoom + " -o " + out + " --threads 0",
+      std::string("render ") + kRoom + " -o " + out + " --tile 3",
+      std::string("render ") + kRoom + " -o " + out + " --shading plastic",
+      std::string("render ") + kRoom + " -o " + out + " --specular cook",
+      std::string("render ") + kRoom + " -o " + out + " --aov motion",
+      std::string("render ") + kRoom + " -o " + out + " --exposure",
+      std::string("render ") + kRoom + " -o " + path("o.tif"),
+  };
+  for (const std::string& args : cases) {
+    SCOPED_TRACE(args);
+    CliRun r = run(args);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_TRUE(isOneLine(r.err)) << r.err;
+    EXPECT_EQ(r.err.rfind("tessera: ", 0), 0u) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST_F(Cli, MissingSceneIsASceneErrorNamingTheFile) {
+  CliRun r = run("render " + path("nope.gltf") + " -o " + path("o.exr"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(isOneLine(r.err)) << r.err;
+  EXPECT_NE(r.err.find("nope.gltf"), std::string::npos);
+  EXPECT_FALSE(fs::exists(path("o.exr")));
+}
+
+TEST_F(Cli, UnwritableOutputIsAnOutputErrorAndLeavesNoFile) {
+  CliRun r = run(std::string("render ") + kRoom + " --quiet --width 32 --height 18 -o " +
+              path("missing/o.exr"));
+  EXPECT_EQ(r.code, 4);
+  EXPECT_TRUE(isOneLine(r.err)) << r.err;
+  EXPECT_NE(r.err.find("missing/o.exr"), std::string::npos);
+  EXPECT_EQ(fileCount(), 0u);
+}
+
+TEST_F(Cli, RendersExrPngAndStats) {
+  CliRun r = run(std::string("render ") + kRoom + " -o " + path("room.exr") + " --png " +
+              path("room.png") + " --width 96 --height 54 --threads 2 --aov z,normal --stats " +
+              path("stats.json"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(fs::file_size(path("room.exr")), 0u);
+  EXPECT_GT(fs::file_size(path("room.png")), 0u);
+  const nlohmann::json j = nlohmann::json::parse(slurp(path("stats.json")));
+  EXPECT_EQ(j["width"], 96);
+  EXPECT_EQ(j["height"], 54);
+  EXPECT_EQ(j["threads"], 2);
+  EXPECT_EQ(j["lights"], 4);
+  EXPECT_EQ(j["triangles_in"], 26920);
+  EXPECT_GT(j["triangles_drawn"].get<int>(), 0);
+  for (const char* k : {"load", "gbuffer", "lighting", "post", "write", "total"}) {
+    EXPECT_TRUE(j["timings_ms"][k].is_number()) << k;
+  }
+  EXPECT_EQ(fileCount(), 3u);  // no temporary files left behind
+}
+
+TEST_F(Cli, SeveralVariantsWriteOneFileEach) {
+  CliRun r = run(std::string("render ") + kRoom + " --quiet -o " + path("f.exr") + " --png " +
+              path("f.png") + " --width 64 --height 36 --shading phong,flat,toon,gouraud");
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* v : {"phong", "flat", "toon", "gouraud"}) {
+    EXPECT_TRUE(fs::exists(path(std::string("f.") + v + ".exr"))) << v;
+    EXPECT_TRUE(fs::exists(path(std::string("f.") + v + ".png"))) << v;
+  }
+  EXPECT_FALSE(fs::exists(path("f.exr")));
+  EXPECT_TRUE(r.err.empty()) << "--quiet printed: " << r.err;
+}
+
+}  // namespace
