@@ -7,3 +7,7 @@ target_link_libraries(tessera_cli PRIVATE tessera_cli_options OpenEXR::OpenEXR t
 if(TESSERA_INSTALL)
   install(TARGETS tessera_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# The README's library example.
+add_executable(tessera_example example.cpp)
+target_link_libraries(tessera_example PRIVATE tessera::tessera tessera_warnings)

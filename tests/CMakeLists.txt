@@ -21,3 +21,10 @@ if(TARGET tessera_cli)
   add_dependencies(tessera_tests tessera_cli)
 endif()
 gtest_discover_tests(tessera_tests DISCOVERY_TIMEOUT 60)
+
+if(TESSERA_INSTALL)
+  add_test(NAME Package.FindPackageTesseraBuildsAndRendersAConsumer
+           COMMAND ${CMAKE_COMMAND} -DBIN=${PROJECT_BINARY_DIR} -DSRC=${PROJECT_SOURCE_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
+  set_tests_properties(Package.FindPackageTesseraBuildsAndRendersAConsumer PROPERTIES TIMEOUT 300)
+endif()
