@@ -8,6 +8,7 @@ option(TESSERA_BUILD_APP "Build the tessera command-line tool" ${TESSERA_TOP_LEV
 option(TESSERA_BUILD_TESTS "Build the unit tests" ${TESSERA_TOP_LEVEL})
 option(TESSERA_BUILD_BENCH "Build the Google Benchmark programs" ${TESSERA_TOP_LEVEL})
 option(TESSERA_INSTALL "Generate the install target" ${TESSERA_TOP_LEVEL})
+option(TESSERA_SIMD "Build the AVX2 and AVX-512 kernels (chosen at run time; the scalar kernel is always built)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

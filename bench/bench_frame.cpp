@@ -103,7 +103,7 @@ void runLighting(benchmark::State& state, const Scene& scene) {
   const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
   RgbaImage image;
   for (auto _ : state) {
-    arena.execute([&] { shadeGBuffer(gbuffer, camera, lights, ShadingSettings{}, false, image); });
+    arena.execute([&] { shadeGBuffer(gbuffer, camera, lights, ShadingSettings{}, LightingOptions{}, image); });
   }
   size_t covered = 0;
   for (uint32_t v : gbuffer.visibility) covered += isCovered(v);

@@ -48,6 +48,9 @@ Status validateSettings(const RenderSettings& s) {
     return makeError(ErrorKind::Usage, "toon bands must be between 1 and 256");
   if (s.shading.toon.outline_width < 0 || s.shading.toon.outline_width > 64)
     return makeError(ErrorKind::Usage, "outline width must be between 0 and 64");
+  if (s.lighting_tile < 4 || s.lighting_tile > 32)
+    return makeError(ErrorKind::Usage, "lighting tile size must be between 4 and 32, got " +
+                                           std::to_string(s.lighting_tile));
   return {};
 }
 
@@ -180,13 +183,30 @@ Expected<Frame> render(const Scene& scene, const RenderSettings& settings) {
     st.triangles_clipped = gs.bins.triangles_clipped;
     if (progress) progress->end();
 
+    LightingOptions lighting;
+    lighting.culling = settings.culling;
+    lighting.tile_size = settings.lighting_tile;
+    st.kernel = std::string(isaName(lighting.isa));
+    bool counted = false;  // the light-count plane is filled by the first lit variant
+    auto light = [&](bool toon, RgbaImage& image) {
+      lighting.toon = toon;
+      Plane<float>* count = settings.light_count && !counted ? &frame.light_count : nullptr;
+      const LightingStats ls = shadeGBuffer(frame.gbuffer, frame.camera, light_set,
+                                            settings.shading, lighting, image, count);
+      if (!counted) {
+        st.culling_ms = ls.bounds_ms + ls.cull_ms;
+        st.light_pixel_evaluations = ls.light_pixel_evaluations;
+        st.lights_per_pixel = ls.averageLightsPerPixel();
+      }
+      counted = true;
+    };
     for (ShadingVariant v : settings.variants) {
       if (progress) progress->begin(std::string(variantName(v)), 1);
       t0 = Clock::now();
       VariantImage vi{v, {}};
       switch (v) {
         case ShadingVariant::Phong:
-          shadeGBuffer(frame.gbuffer, frame.camera, light_set, settings.shading, false, vi.image);
+          light(false, vi.image);
           st.lighting_ms += msSince(t0);
           break;
         case ShadingVariant::Gouraud:
@@ -199,13 +219,17 @@ Expected<Frame> render(const Scene& scene, const RenderSettings& settings) {
           st.post_ms += msSince(t0);
           break;
         case ShadingVariant::Toon:
-          shadeGBuffer(frame.gbuffer, frame.camera, light_set, settings.shading, true, vi.image);
+          light(true, vi.image);
           drawToonOutlines(frame.gbuffer, settings.shading.toon, vi.image);
           st.post_ms += msSince(t0);
           break;
       }
       frame.images.push_back(std::move(vi));
       if (progress) progress->end();
+    }
+    if (settings.light_count && !counted) {  // no lit variant: count with a Phong pass
+      RgbaImage unused;
+      light(false, unused);
     }
   });
   if (!failure) return failure.error();

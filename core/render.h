@@ -20,6 +20,8 @@
 #include "core/progress.h"
 #include "core/scene.h"
 #include "gbuffer/gbuffer.h"
+#include "lighting/cull.h"
+#include "lighting/lighting_pass.h"
 #include "lighting/shading_settings.h"
 
 namespace tessera {
@@ -30,6 +32,9 @@ struct RenderSettings {
   int tile_size = 64;                // raster tile side, 8..1024 pixels
   std::vector<ShadingVariant> variants{ShadingVariant::Phong};
   ShadingSettings shading;
+  CullingMode culling = CullingMode::Tiles;  // per-tile light lists (lighting/cull.h)
+  int lighting_tile = 16;                    // lighting tile side, 4..32 pixels
+  bool light_count = false;  // fill Frame::light_count (lights evaluated per pixel)
   bool default_lights = true;  // SCENES.md's rig for a scene without lights and ambient
   Progress* progress = nullptr;  // optional
 };
@@ -42,6 +47,10 @@ struct RenderStats {
   size_t lights = 0;
   double vertex_ms = 0, bin_ms = 0, raster_ms = 0;
   double gbuffer_ms = 0, lighting_ms = 0, post_ms = 0;
+  double culling_ms = 0;  // tile bounds + light lists, part of lighting_ms
+  uint64_t light_pixel_evaluations = 0;
+  double lights_per_pixel = 0;  // average over covered pixels
+  std::string kernel;           // the lighting kernel's instruction set
 };
 
 struct VariantImage {
@@ -53,6 +62,7 @@ struct Frame {
   FrameCamera camera;
   GBuffer gbuffer;
   std::vector<VariantImage> images;  // in the order of RenderSettings::variants
+  Plane<float> light_count;  // when RenderSettings::light_count: lights evaluated per pixel
   RenderStats stats;
   std::vector<std::string> warnings;
 

@@ -24,6 +24,9 @@ std::string statsJson(const RenderStats& s, const StageTimings& t,
   j["triangles_outside"] = s.triangles_outside;
   j["triangles_clipped"] = s.triangles_clipped;
   j["lights"] = s.lights;
+  j["lighting_kernel"] = s.kernel;
+  j["light_pixel_evaluations"] = s.light_pixel_evaluations;
+  j["lights_per_pixel"] = s.lights_per_pixel;
   j["timings_ms"] = {{"load", t.load},
                      {"gbuffer", s.gbuffer_ms},
                      {"lighting", s.lighting_ms},
@@ -31,6 +34,7 @@ std::string statsJson(const RenderStats& s, const StageTimings& t,
                      {"write", t.write},
                      {"total", t.total}};
   j["gbuffer_detail_ms"] = {{"vertex", s.vertex_ms}, {"bin", s.bin_ms}, {"raster", s.raster_ms}};
+  j["lighting_detail_ms"] = {{"culling", s.culling_ms}};
   return j.dump(2) + "\n";
 }
 

@@ -44,12 +44,14 @@ LightFactors lightFactors(const SurfacePoint& sp, const PreparedLight& light,
 
 namespace {
 
+// Sums light k = 0..count of the set: ids[k] when ids is given, else k.
 template <class Transform>
-Vec3 shadeWith(const SurfacePoint& sp, const LightSet& lights, const ShadingSettings& settings,
-               Transform transform) {
+Vec3 shadeWith(const SurfacePoint& sp, const LightSet& lights, const uint32_t* ids, size_t count,
+               const ShadingSettings& settings, Transform transform) {
   Vec3 sum = sp.ke + sp.ka * lights.ambient;
   const bool gl_ambient = lights.ambient_mode == AmbientMode::OpenGL;
-  for (const PreparedLight& light : lights.lights) {
+  for (size_t k = 0; k < count; ++k) {
+    const PreparedLight& light = lights.lights[ids ? ids[k] : k];
     LightFactors f = lightFactors(sp, light, settings);
     if (f.weight == 0.0f) continue;
     if (gl_ambient) sum += f.weight * sp.ka * light.ambient;
@@ -59,10 +61,17 @@ Vec3 shadeWith(const SurfacePoint& sp, const LightSet& lights, const ShadingSett
   return sum;
 }
 
+void exact(LightFactors&) {}
+
 }  // namespace
 
 Vec3 shadePoint(const SurfacePoint& sp, const LightSet& lights, const ShadingSettings& settings) {
-  return shadeWith(sp, lights, settings, [](LightFactors&) {});
+  return shadeWith(sp, lights, nullptr, lights.lights.size(), settings, exact);
+}
+
+Vec3 shadePoint(const SurfacePoint& sp, const LightSet& lights, const uint32_t* ids, size_t count,
+                const ShadingSettings& settings) {
+  return shadeWith(sp, lights, ids, count, settings, exact);
 }
 
 float quantizeToonDiffuse(float diffuse, int bands) {
@@ -71,13 +80,18 @@ float quantizeToonDiffuse(float diffuse, int bands) {
   return float(std::max(level, 0)) / float(bands - 1);
 }
 
-Vec3 shadePointToon(const SurfacePoint& sp, const LightSet& lights,
-                    const ShadingSettings& settings) {
+Vec3 shadePointToon(const SurfacePoint& sp, const LightSet& lights, const uint32_t* ids,
+                    size_t count, const ShadingSettings& settings) {
   const ToonSettings& toon = settings.toon;
-  return shadeWith(sp, lights, settings, [&](LightFactors& f) {
+  return shadeWith(sp, lights, ids, count, settings, [&](LightFactors& f) {
     f.diffuse = quantizeToonDiffuse(f.diffuse, toon.bands);
     f.specular = f.specular >= toon.specular_threshold ? 1.0f : 0.0f;
   });
+}
+
+Vec3 shadePointToon(const SurfacePoint& sp, const LightSet& lights,
+                    const ShadingSettings& settings) {
+  return shadePointToon(sp, lights, nullptr, lights.lights.size(), settings);
 }
 
 }  // namespace tessera

@@ -2,6 +2,9 @@
 // lighting path (per pixel, per vertex, per polygon, toon) is built on.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+
 #include "core/math.h"
 #include "lighting/light_terms.h"
 #include "lighting/shading_settings.h"
@@ -27,13 +30,18 @@ struct LightFactors {
 LightFactors lightFactors(const SurfacePoint& sp, const PreparedLight& light,
                           const ShadingSettings& settings);
 
-// I(p) of SHADING.md.
+// I(p) of SHADING.md, over every light of the set, or over the listed ones
+// (a tile's light list: the ambient constant is always included).
 Vec3 shadePoint(const SurfacePoint& sp, const LightSet& lights, const ShadingSettings& settings);
+Vec3 shadePoint(const SurfacePoint& sp, const LightSet& lights, const uint32_t* ids, size_t count,
+                const ShadingSettings& settings);
 
 // The toon variant: diffuse factor quantized to settings.toon.bands levels,
 // specular factor thresholded (SHADING.md "Shading variants").
 Vec3 shadePointToon(const SurfacePoint& sp, const LightSet& lights,
                     const ShadingSettings& settings);
+Vec3 shadePointToon(const SurfacePoint& sp, const LightSet& lights, const uint32_t* ids,
+                    size_t count, const ShadingSettings& settings);
 
 // Quantizes max(l.n, 0) in [0, 1] to `bands` levels 0, 1/(bands-1), ..., 1.
 float quantizeToonDiffuse(float diffuse, int bands);

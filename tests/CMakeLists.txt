@@ -6,9 +6,11 @@ add_executable(tessera_tests
   test_default_scene.cpp
   test_gltf_loader.cpp
   test_image_output.cpp
+  test_light_culling.cpp
   test_light_terms.cpp
   test_raster_coverage.cpp
   test_render_closed_form.cpp
+  test_shade_tile.cpp
 )
 target_link_libraries(tessera_tests PRIVATE tessera::tessera GTest::gtest GTest::gtest_main
                       OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json tessera_warnings)

@@ -1,0 +1,150 @@
+// A width-agnostic SIMD vocabulary (after Intel's Masked Occlusion Culling):
+// kernels are templates over one of these structs and are compiled once per
+// instruction set, in their own translation unit with flags set only there
+// (see lighting/CMakeLists.txt), then chosen at start-up by CPU detection.
+//
+//   Scalar   1 lane, any x86-64 (and any other CPU): the portable fallback
+//   Avx2     8 lanes, AVX2 + FMA
+//   Avx512   16 lanes, AVX-512F
+//
+// Every struct offers the same static functions; F is a float vector, M a
+// lane mask, I an int32 vector. +, - and * work on F directly (GCC and Clang
+// treat the intrinsic types as vector types).
+//
+// Each kernel translation unit includes this header inside no namespace but
+// its own code inside an ISA-specific namespace, so no inline function
+// compiled with wider instructions can be picked by the linker for another.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#if defined(__AVX2__) || defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace tessera::simd {
+
+struct Scalar {
+  static constexpr int kWidth = 1;
+  using F = float;
+  using M = bool;
+  using I = int32_t;
+  static F load(const float* p) { return *p; }
+  static void store(float* p, F v) { *p = v; }
+  static F set1(float v) { return v; }
+  static F fma(F a, F b, F c) { return a * b + c; }
+  static F min(F a, F b) { return a < b ? a : b; }
+  static F max(F a, F b) { return a > b ? a : b; }
+  static F div(F a, F b) { return a / b; }
+  static F rsqrt(F a) { return 1.0f / std::sqrt(a); }
+  static F rcp(F a) { return 1.0f / a; }
+  static F floor(F a) { return std::floor(a); }
+  static M lt(F a, F b) { return a < b; }
+  static M le(F a, F b) { return a <= b; }
+  static M gt(F a, F b) { return a > b; }
+  static M eq(F a, F b) { return a == b; }
+  static M andM(M a, M b) { return a && b; }
+  static bool any(M m) { return m; }
+  static F select(M m, F t, F f) { return m ? t : f; }
+  static I toInt(F a) { return int32_t(a); }  // truncates
+  static F toFloat(I a) { return float(a); }
+  static I bitsOf(F a) { I i; std::memcpy(&i, &a, 4); return i; }
+  static F fromBits(I i) { F f; std::memcpy(&f, &i, 4); return f; }
+  static I addI(I a, I b) { return a + b; }
+  static I subI(I a, I b) { return a - b; }
+  static I set1I(int32_t v) { return v; }
+  static I andI(I a, I b) { return a & b; }
+  static I orI(I a, I b) { return a | b; }
+  static I srl23(I a) { return int32_t(uint32_t(a) >> 23); }
+  static I sll23(I a) { return int32_t(uint32_t(a) << 23); }
+};
+
+#if defined(__AVX2__) && defined(__FMA__)
+struct Avx2 {
+  static constexpr int kWidth = 8;
+  using F = __m256;
+  using M = __m256;
+  using I = __m256i;
+  static F load(const float* p) { return _mm256_load_ps(p); }
+  static void store(float* p, F v) { _mm256_store_ps(p, v); }
+  static F set1(float v) { return _mm256_set1_ps(v); }
+  static F fma(F a, F b, F c) { return _mm256_fmadd_ps(a, b, c); }
+  static F min(F a, F b) { return _mm256_min_ps(a, b); }
+  static F max(F a, F b) { return _mm256_max_ps(a, b); }
+  static F div(F a, F b) { return _mm256_div_ps(a, b); }
+  static F rsqrt(F a) {  // 12-bit estimate + one Newton step: ~23 bits
+    const F y = _mm256_rsqrt_ps(a);
+    return y * fma(_mm256_set1_ps(-0.5f) * a, y * y, _mm256_set1_ps(1.5f));
+  }
+  static F rcp(F a) {
+    const F y = _mm256_rcp_ps(a);
+    return y * fma(-a, y, _mm256_set1_ps(2.0f));
+  }
+  static F floor(F a) { return _mm256_floor_ps(a); }
+  static M lt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
+  static M le(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
+  static M gt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
+  static M eq(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_EQ_OQ); }
+  static M andM(M a, M b) { return _mm256_and_ps(a, b); }
+  static bool any(M m) { return _mm256_movemask_ps(m) != 0; }
+  static F select(M m, F t, F f) { return _mm256_blendv_ps(f, t, m); }
+  static I toInt(F a) { return _mm256_cvttps_epi32(a); }
+  static F toFloat(I a) { return _mm256_cvtepi32_ps(a); }
+  static I bitsOf(F a) { return _mm256_castps_si256(a); }
+  static F fromBits(I i) { return _mm256_castsi256_ps(i); }
+  static I addI(I a, I b) { return _mm256_add_epi32(a, b); }
+  static I subI(I a, I b) { return _mm256_sub_epi32(a, b); }
+  static I set1I(int32_t v) { return _mm256_set1_epi32(v); }
+  static I andI(I a, I b) { return _mm256_and_si256(a, b); }
+  static I orI(I a, I b) { return _mm256_or_si256(a, b); }
+  static I srl23(I a) { return _mm256_srli_epi32(a, 23); }
+  static I sll23(I a) { return _mm256_slli_epi32(a, 23); }
+};
+#endif
+
+#if defined(__AVX512F__)
+struct Avx512 {
+  static constexpr int kWidth = 16;
+  using F = __m512;
+  using M = __mmask16;
+  using I = __m512i;
+  static F load(const float* p) { return _mm512_load_ps(p); }
+  static void store(float* p, F v) { _mm512_store_ps(p, v); }
+  static F set1(float v) { return _mm512_set1_ps(v); }
+  static F fma(F a, F b, F c) { return _mm512_fmadd_ps(a, b, c); }
+  static F min(F a, F b) { return _mm512_min_ps(a, b); }
+  static F max(F a, F b) { return _mm512_max_ps(a, b); }
+  static F div(F a, F b) { return _mm512_div_ps(a, b); }
+  static F rsqrt(F a) {  // 14-bit estimate + one Newton step: ~24 bits
+    const F y = _mm512_rsqrt14_ps(a);
+    return y * fma(_mm512_set1_ps(-0.5f) * a, y * y, _mm512_set1_ps(1.5f));
+  }
+  static F rcp(F a) {
+    const F y = _mm512_rcp14_ps(a);
+    return y * fma(-a, y, _mm512_set1_ps(2.0f));
+  }
+  static F floor(F a) { return _mm512_roundscale_ps(a, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC); }
+  static M lt(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_LT_OQ); }
+  static M le(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_LE_OQ); }
+  static M gt(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_GT_OQ); }
+  static M eq(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_EQ_OQ); }
+  static M andM(M a, M b) { return M(a & b); }
+  static bool any(M m) { return m != 0; }
+  static F select(M m, F t, F f) { return _mm512_mask_blend_ps(m, f, t); }
+  static I toInt(F a) { return _mm512_cvttps_epi32(a); }
+  static F toFloat(I a) { return _mm512_cvtepi32_ps(a); }
+  static I bitsOf(F a) { return _mm512_castps_si512(a); }
+  static F fromBits(I i) { return _mm512_castsi512_ps(i); }
+  static I addI(I a, I b) { return _mm512_add_epi32(a, b); }
+  static I subI(I a, I b) { return _mm512_sub_epi32(a, b); }
+  static I set1I(int32_t v) { return _mm512_set1_epi32(v); }
+  static I andI(I a, I b) { return _mm512_and_si512(a, b); }
+  static I orI(I a, I b) { return _mm512_or_si512(a, b); }
+  static I srl23(I a) { return _mm512_srli_epi32(a, 23); }
+  static I sll23(I a) { return _mm512_slli_epi32(a, 23); }
+};
+#endif
+
+}  // namespace tessera::simd

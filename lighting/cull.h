@@ -1,0 +1,59 @@
+// Step 2 of tiled lighting (IntersectLightsWithTileMinMax): the light list
+// of every lighting tile.
+//
+//   none      every light in every tile
+//   tiles     a light whose influence sphere's screen bound overlaps the tile
+//             and whose depth range meets the tile's [z_min, z_max]
+//   clusters  as tiles, and its depth range must meet a depth slice a
+//             surface of the tile occupies (lighting/tile_bounds.h)
+//
+// Lights are binned to the tiles their screen bound covers, so the work is
+// proportional to lights x tiles touched, never lights x tiles. Lights are
+// processed in fixed chunks in parallel and merged in chunk order: every
+// list is in ascending light order, the same for any thread count. Distant
+// lights are in every non-empty tile's list. The test is conservative: a
+// light left out of a tile cannot reach any of its pixels.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "core/frame_camera.h"
+#include "lighting/light_terms.h"
+#include "lighting/tile_bounds.h"
+
+namespace tessera {
+
+enum class CullingMode { None, Tiles, Clusters };
+
+std::string_view cullingName(CullingMode mode);
+std::optional<CullingMode> parseCulling(std::string_view name);
+
+struct TileLightLists {
+  // tiles + 1 entries: the lights of tile t are lights[offsets[t] .. offsets[t+1]).
+  // Empty (CullingMode::None): every tile's list is all of `lights`.
+  std::vector<uint32_t> offsets;
+  std::vector<uint32_t> lights;  // indices into LightSet::lights
+  size_t count(int tile) const {
+    return offsets.empty() ? lights.size() : offsets[size_t(tile) + 1] - offsets[size_t(tile)];
+  }
+  const uint32_t* begin(int tile) const {
+    return offsets.empty() ? lights.data() : lights.data() + offsets[size_t(tile)];
+  }
+};
+
+// A sphere bounding where a light can contribute (influence radius; a spot
+// light's cone bound when tighter); infinite radius for distant lights.
+struct LightBound {
+  Vec3 centre;
+  float radius;
+};
+LightBound lightBound(const PreparedLight& light);
+
+TileLightLists buildTileLightLists(const LightSet& lights, const FrameCamera& camera,
+                                   const LightingTileGrid& grid,
+                                   const std::vector<TileDepthBounds>& bounds, CullingMode mode);
+
+}  // namespace tessera

@@ -1,0 +1,65 @@
+// Step 3 of tiled lighting (ShadeTile): one lighting tile's pixels against
+// its light list, in SIMD. The tile's G-buffer values are first gathered
+// into a small SoA scratch (padded to a whole number of vectors); the kernel
+// streams the lights over it and returns, per pixel, the sums
+//   D = sum_i w_i max(l.n, 0) Ld_i,   S = sum_i w_i S_i Ls_i,   A = sum_i w_i La_i
+// with w_i = f_att spot; the caller forms ke + ka (La + A) + kd D + ks S.
+// A is only summed in the OpenGL ambient mode.
+//
+// Powers use a fast exp2(log2) (lighting/fast_pow.h): relative error of
+// pow below 1e-5 wherever it exceeds 1e-3, for exponents up to 8192; the
+// image stays within 1e-3 relative of the exact path (tests/test_shade_tile.cpp).
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "lighting/light_soa.h"
+#include "lighting/shading_settings.h"
+
+namespace tessera {
+
+inline constexpr int kMaxTilePixels = 32 * 32;
+
+struct alignas(64) TileShadingInput {
+  int count = 0;  // pixels used, padded up to a multiple of 16 with zero-material pixels
+  alignas(64) float px[kMaxTilePixels], py[kMaxTilePixels], pz[kMaxTilePixels];
+  alignas(64) float nx[kMaxTilePixels], ny[kMaxTilePixels], nz[kMaxTilePixels];
+  alignas(64) float vx[kMaxTilePixels], vy[kMaxTilePixels], vz[kMaxTilePixels];
+  alignas(64) float alpha[kMaxTilePixels];  // specular exponent (Blinn: k * shininess)
+};
+
+struct alignas(64) TileShadingOutput {
+  alignas(64) float d_r[kMaxTilePixels], d_g[kMaxTilePixels], d_b[kMaxTilePixels];
+  alignas(64) float s_r[kMaxTilePixels], s_g[kMaxTilePixels], s_b[kMaxTilePixels];
+  alignas(64) float a_r[kMaxTilePixels], a_g[kMaxTilePixels], a_b[kMaxTilePixels];
+};
+
+// Raw pointers into a LightSoA: all the kernels see (they are compiled with
+// wider instruction sets and must not instantiate library inline code).
+struct LightSoAView {
+  const uint8_t *kind, *hard_edged;
+  const float *px, *py, *pz, *sx, *sy, *sz, *att_a, *att_b, *att_c, *inv_range2, *radius2;
+  const float *cos_outer, *inv_cone, *exponent;
+  const float *ld_r, *ld_g, *ld_b, *ls_r, *ls_g, *ls_b, *la_r, *la_g, *la_b;
+};
+LightSoAView viewOf(const LightSoA& soa);
+
+enum class KernelIsa { Scalar, Avx2, Avx512 };
+
+std::string_view isaName(KernelIsa isa);
+// The widest kernel this build has and this CPU runs.
+KernelIsa bestKernelIsa();
+bool kernelAvailable(KernelIsa isa);
+
+struct KernelOptions {
+  SpecularModel specular = SpecularModel::Phong;
+  bool gl_ambient = false;
+};
+
+// Lights lights[0..light_count) (indices into soa) over in.count pixels.
+void shadeTileKernel(KernelIsa isa, const KernelOptions& options, const TileShadingInput& in,
+                     const LightSoA& soa, const uint32_t* lights, size_t light_count,
+                     TileShadingOutput& out);
+
+}  // namespace tessera

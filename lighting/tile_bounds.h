@@ -1,0 +1,37 @@
+// Step 1 of tiled lighting (Lauritzen's ComputeZBounds): per lighting tile,
+// the view-depth range of the surfaces it shows, and for clustered culling a
+// 32-slice occupancy mask of that range (the "2.5D" depth mask: a light is
+// shaded in a tile only if its depth range meets a slice a surface occupies).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "gbuffer/gbuffer.h"
+
+namespace tessera {
+
+inline constexpr int kDepthSlices = 32;
+
+struct LightingTileGrid {
+  int width = 0, height = 0, tile = 16;
+  int tiles_x = 0, tiles_y = 0;
+  LightingTileGrid() = default;
+  LightingTileGrid(int w, int h, int t)
+      : width(w), height(h), tile(t), tiles_x((w + t - 1) / t), tiles_y((h + t - 1) / t) {}
+  int count() const { return tiles_x * tiles_y; }
+};
+
+struct TileDepthBounds {
+  float z_min = 0.0f, z_max = -1.0f;  // view depth; z_min > z_max: the tile shows nothing
+  uint32_t slice_mask = 0;            // bit k: a surface in [z_min + k w, z_min + (k+1) w)
+  bool empty() const { return z_min > z_max; }
+  // The slices a depth interval [lo, hi] touches (all 32 for a degenerate range).
+  uint32_t sliceMask(float lo, float hi) const;
+};
+
+// In parallel over tiles.
+std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gbuffer,
+                                                     const LightingTileGrid& grid);
+
+}  // namespace tessera

@@ -1,0 +1,144 @@
+// Per-tile light culling is conservative and deterministic: the image with
+// light lists equals the image without them, and the lists do not depend on
+// the thread count.
+#include <random>
+
+#include <gtest/gtest.h>
+#include <tbb/task_arena.h>
+
+#include "lighting/cull.h"
+#include "lighting/lighting_pass.h"
+#include "lighting/tile_bounds.h"
+#include "lighting_fixtures.h"
+
+namespace tessera {
+namespace {
+
+RgbaImage lit(const testing::LitScene& ls, const LightSet& lights, CullingMode mode,
+              LightingPath path, Plane<float>* count = nullptr, int tile = 16) {
+  LightingOptions o;
+  o.culling = mode;
+  o.path = path;
+  o.tile_size = tile;
+  RgbaImage img;
+  shadeGBuffer(ls.gbuffer, ls.camera, lights, ShadingSettings{}, o, img, count);
+  return img;
+}
+
+void expectIdentical(const RgbaImage& a, const RgbaImage& b) {
+  ASSERT_EQ(a.r.size(), b.r.size());
+  for (size_t i = 0; i < a.r.size(); ++i) {
+    ASSERT_EQ(a.r[i], b.r[i]) << "pixel " << i;
+    ASSERT_EQ(a.g[i], b.g[i]) << "pixel " << i;
+    ASSERT_EQ(a.b[i], b.b[i]) << "pixel " << i;
+  }
+}
+
+// Lights left out of a tile contribute exactly zero (they are past their
+// influence radius at every pixel of it), so the sums are bit-identical.
+TEST(LightCulling, CullingIsConservativeAgainstBruteForce) {
+  for (uint32_t seed : {1u, 2u, 3u, 4u}) {
+    SCOPED_TRACE(seed);
+    const testing::LitScene ls = testing::rasterize(testing::randomLitScene(seed, 300), 160, 96);
+    const LightSet lights = prepareLights(ls.scene.lights, ls.scene.ambient, AmbientMode::OpenGL);
+    const RgbaImage all = lit(ls, lights, CullingMode::None, LightingPath::Reference);
+    for (int tile : {8, 16, 32}) {
+      SCOPED_TRACE(tile);
+      expectIdentical(lit(ls, lights, CullingMode::Tiles, LightingPath::Reference, nullptr, tile),
+                      all);
+      expectIdentical(
+          lit(ls, lights, CullingMode::Clusters, LightingPath::Reference, nullptr, tile), all);
+    }
+  }
+}
+
+TEST(LightCulling, SimdImageIsTheSameWithAndWithoutCulling) {
+  const testing::LitScene ls = testing::rasterize(testing::randomLitScene(9, 400), 160, 96);
+  const LightSet lights = prepareLights(ls.scene.lights, ls.scene.ambient, AmbientMode::Seed);
+  const RgbaImage all = lit(ls, lights, CullingMode::None, LightingPath::Simd);
+  expectIdentical(lit(ls, lights, CullingMode::Tiles, LightingPath::Simd), all);
+  expectIdentical(lit(ls, lights, CullingMode::Clusters, LightingPath::Simd), all);
+}
+
+TEST(LightCulling, ClustersEvaluateNoMoreLightsThanTilesAndTilesNoMoreThanNone) {
+  Scene scene = testing::randomLitScene(3, 500);
+  for (Light& l : scene.lights) {  // every local light bounded by a short range
+    if (l.type != LightType::Distant) l.range = std::min(l.range, 3.0f);
+  }
+  const testing::LitScene ls = testing::rasterize(std::move(scene), 160, 96);
+  const LightSet lights = prepareLights(ls.scene.lights, ls.scene.ambient, AmbientMode::Seed);
+  Plane<float> none, tiles, clusters;
+  lit(ls, lights, CullingMode::None, LightingPath::Simd, &none);
+  lit(ls, lights, CullingMode::Tiles, LightingPath::Simd, &tiles);
+  lit(ls, lights, CullingMode::Clusters, LightingPath::Simd, &clusters);
+  double sum_none = 0, sum_tiles = 0, sum_clusters = 0;
+  for (size_t i = 0; i < none.size(); ++i) {
+    ASSERT_LE(clusters[i], tiles[i]);
+    ASSERT_LE(tiles[i], none[i]);
+    sum_none += none[i];
+    sum_tiles += tiles[i];
+    sum_clusters += clusters[i];
+  }
+  // Short-range lights over a wide field: culling must actually cull.
+  EXPECT_LT(sum_tiles, 0.3 * sum_none);
+  EXPECT_LE(sum_clusters, sum_tiles);
+  // Distant lights are in every covered pixel's list.
+  for (size_t i = 0; i < none.size(); ++i) {
+    if (isCovered(ls.gbuffer.visibility[i])) ASSERT_GE(clusters[i], 2.0f);
+  }
+}
+
+TEST(LightCulling, LightListsAreIdenticalForAnyThreadCount) {
+  const testing::LitScene ls = testing::rasterize(testing::randomLitScene(21, 20000), 320, 180);
+  const LightSet lights = prepareLights(ls.scene.lights, ls.scene.ambient, AmbientMode::Seed);
+  const LightingTileGrid grid(320, 180, 16);
+  const auto bounds = computeTileDepthBounds(ls.gbuffer, grid);
+  std::vector<TileLightLists> results;
+  for (int threads : {1, 2, 4, 8}) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+      results.push_back(buildTileLightLists(lights, ls.camera, grid, bounds, CullingMode::Clusters));
+    });
+  }
+  for (size_t k = 1; k < results.size(); ++k) {
+    EXPECT_EQ(results[k].offsets, results[0].offsets);
+    EXPECT_EQ(results[k].lights, results[0].lights);
+  }
+  // Ascending light order in every list.
+  for (int t = 0; t < grid.count(); ++t) {
+    const uint32_t* ids = results[0].begin(t);
+    for (size_t k = 1; k < results[0].count(t); ++k) ASSERT_LT(ids[k - 1], ids[k]);
+  }
+}
+
+TEST(LightCulling, SpotBoundContainsItsConeSector) {
+  // Random points of the spherical sector (apex, axis, outer angle, radius)
+  // lie inside lightBound's sphere, for narrow and wide cones.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int k = 0; k < 200; ++k) {
+    Light l;
+    l.type = LightType::Spot;
+    l.position = Vec3(u(rng), u(rng), u(rng)) * 10.0f;
+    l.direction = glm::normalize(Vec3(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f));
+    l.outer_cone = 0.05f + 1.5f * u(rng);
+    l.range = 1.0f + 10.0f * u(rng);
+    LightSet set = prepareLights({l}, Vec3(0.0f), AmbientMode::Seed);
+    const PreparedLight& p = set.lights[0];
+    const LightBound b = lightBound(p);
+    EXPECT_LE(b.radius, p.radius * 1.0002f);
+    const Vec3 a = std::abs(p.direction.x) < 0.9f ? Vec3(1, 0, 0) : Vec3(0, 1, 0);
+    const Vec3 t1 = glm::normalize(glm::cross(p.direction, a)), t2 = glm::cross(p.direction, t1);
+    for (int j = 0; j < 200; ++j) {
+      const float theta = l.outer_cone * std::sqrt(u(rng)), phi = 6.2831853f * u(rng);
+      const float r = p.radius * std::cbrt(u(rng));
+      const Vec3 dir = std::cos(theta) * p.direction +
+                       std::sin(theta) * (std::cos(phi) * t1 + std::sin(phi) * t2);
+      const Vec3 q = p.position + r * dir;
+      ASSERT_LE(glm::length(q - b.centre), b.radius * 1.0001f + 1e-5f);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tessera

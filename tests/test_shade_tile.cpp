@@ -1,0 +1,115 @@
+// The SIMD lighting kernel against the exact scalar reference, and the fast
+// exp2/log2/pow it uses against the C library.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/simd.h"
+#include "lighting/lighting_pass.h"
+#include "lighting/shade_tile.h"
+#include "lighting_fixtures.h"
+
+namespace tessera {
+namespace fast_pow_scalar {
+using V = simd::Scalar;
+#include "lighting/fast_pow.h"
+}  // namespace fast_pow_scalar
+
+namespace {
+
+using fast_pow_scalar::V;
+
+TEST(FastPow, Log2IsWithinThreeTenthsOfAMillionthPlusRounding) {
+  // 3e-7 from the polynomial, plus the float rounding of a result of size |y|.
+  for (double x = 1e-30; x < 1e30; x *= 1.0007) {
+    const float xf = float(x);
+    const double want = std::log2(double(xf));
+    ASSERT_NEAR(fast_pow_scalar::fastLog2<V>(xf), want, 3e-7 + 1.2e-7 * std::abs(want)) << xf;
+  }
+  for (float x = 0.5f; x < 2.0f; x += 1e-5f) {
+    ASSERT_NEAR(fast_pow_scalar::fastLog2<V>(x), std::log2(double(x)), 3e-7) << x;
+  }
+}
+
+TEST(FastPow, Exp2IsWithinThreeTenthsOfAMillionthRelative) {
+  for (float x = -125.0f; x < 127.0f; x += 0.001f) {
+    const double want = std::exp2(double(x));
+    ASSERT_NEAR(fast_pow_scalar::fastExp2<V>(x) / want, 1.0, 3e-7) << x;
+  }
+}
+
+TEST(FastPow, PowIsWithinTenMillionthsRelativeWhereItMatters) {
+  // Where x^a > 1e-3 (a visible highlight), for exponents up to 8192.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int k = 0; k < 200000; ++k) {
+    const float a = std::pow(2.0f, 13.0f * u(rng));
+    const float x = std::pow(1e-3f, u(rng) / a);  // x^a in [1e-3, 1]
+    const double want = std::pow(double(x), double(a));
+    ASSERT_NEAR(fast_pow_scalar::fastPow<V>(x, a) / want, 1.0, 1e-5) << x << "^" << a;
+  }
+  EXPECT_EQ(fast_pow_scalar::fastPow<V>(0.0f, 0.0f), 1.0f);  // 0^0 = 1 (SHADING.md)
+  EXPECT_LT(fast_pow_scalar::fastPow<V>(0.0f, 2.0f), 1e-30f);
+}
+
+// Per channel within 1e-3 relative of the exact scalar path (with an
+// absolute floor for values near zero, where relative error is meaningless).
+void expectImagesClose(const RgbaImage& a, const RgbaImage& b, double rel, double abs_floor) {
+  ASSERT_EQ(a.r.size(), b.r.size());
+  size_t bad = 0;
+  for (size_t i = 0; i < a.r.size(); ++i) {
+    for (auto ch : {&RgbaImage::r, &RgbaImage::g, &RgbaImage::b}) {
+      const double x = (a.*ch)[i], y = (b.*ch)[i];
+      if (std::abs(x - y) > rel * std::abs(y) + abs_floor) {
+        if (++bad < 5) ADD_FAILURE() << "pixel " << i << ": " << x << " vs " << y;
+      }
+    }
+    ASSERT_EQ(a.a[i], b.a[i]);
+  }
+  EXPECT_EQ(bad, 0u);
+}
+
+TEST(ShadeTile, EveryKernelMatchesTheExactScalarPath) {
+  for (SpecularModel spec : {SpecularModel::Phong, SpecularModel::BlinnPhong}) {
+    for (AmbientMode ambient : {AmbientMode::Seed, AmbientMode::OpenGL}) {
+      const testing::LitScene ls = testing::rasterize(testing::randomLitScene(11, 120), 200, 120);
+      const LightSet lights = prepareLights(ls.scene.lights, ls.scene.ambient, ambient);
+      ShadingSettings settings;
+      settings.specular = spec;
+      LightingOptions reference;
+      reference.path = LightingPath::Reference;
+      RgbaImage want;
+      shadeGBuffer(ls.gbuffer, ls.camera, lights, settings, reference, want);
+      for (KernelIsa isa : {KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512}) {
+        if (!kernelAvailable(isa)) {
+          std::printf("kernel %s not available on this CPU or build\n",
+                      std::string(isaName(isa)).c_str());
+          continue;
+        }
+        SCOPED_TRACE(std::string(isaName(isa)) + (spec == SpecularModel::Phong ? " phong" : " blinn") +
+                     (ambient == AmbientMode::Seed ? " seed" : " gl"));
+        LightingOptions fast;
+        fast.isa = isa;
+        RgbaImage got;
+        shadeGBuffer(ls.gbuffer, ls.camera, lights, settings, fast, got);
+        expectImagesClose(got, want, 1e-3, 1e-5);
+      }
+    }
+  }
+}
+
+TEST(ShadeTile, PartialTilesAtTheImageEdgeAreShaded) {
+  // 37 x 23 leaves partial tiles on two sides and pads the last vectors.
+  const testing::LitScene ls = testing::rasterize(testing::randomLitScene(5, 20), 37, 23);
+  const LightSet lights = prepareLights(ls.scene.lights, ls.scene.ambient, AmbientMode::Seed);
+  LightingOptions reference;
+  reference.path = LightingPath::Reference;
+  RgbaImage want, got;
+  shadeGBuffer(ls.gbuffer, ls.camera, lights, ShadingSettings{}, reference, want);
+  shadeGBuffer(ls.gbuffer, ls.camera, lights, ShadingSettings{}, LightingOptions{}, got);
+  expectImagesClose(got, want, 1e-3, 1e-5);
+}
+
+}  // namespace
+}  // namespace tessera
