@@ -54,7 +54,10 @@ void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& pl
     int n = 3;
     if (c0 | c1 | c2) {
       ++stats.triangles_clipped;
-      n = clipTriangle(planes, tri, poly);
+      glm::dvec4 exact[3];
+      for (int k = 0; k < 3; ++k)
+        exact[k] = g.world_to_clip * glm::dvec4(glm::dvec3(g.world_position[idx[k]]), 1.0);
+      n = clipTriangle(planes, exact, poly);
     } else {
       std::copy(tri, tri + 3, poly);
     }

@@ -27,13 +27,19 @@ unsigned outcode(const ClipPlanes& planes, const Vec4& v) {
 }
 
 int clipTriangle(const ClipPlanes& planes, const Vec4 in[3], Vec4 out[kMaxClippedVertices]) {
+  const glm::dvec4 d[3] = {glm::dvec4(in[0]), glm::dvec4(in[1]), glm::dvec4(in[2])};
+  return clipTriangle(planes, d, out);
+}
+
+int clipTriangle(const ClipPlanes& planes, const glm::dvec4 in[3],
+                 Vec4 out[kMaxClippedVertices]) {
   // Work in double: clipping is rare, and the intersection points of long
   // triangles (vertices 1e6 away) then stay on the original plane.
   glm::dvec4 buf_a[kMaxClippedVertices + 1], buf_b[kMaxClippedVertices + 1];
   glm::dvec4* src = buf_a;
   glm::dvec4* dst = buf_b;
   int n = 3;
-  for (int i = 0; i < 3; ++i) src[i] = glm::dvec4(in[i]);
+  for (int i = 0; i < 3; ++i) src[i] = in[i];
   for (int p = 0; p < 6 && n > 0; ++p) {
     const glm::dvec4 plane(planes.planes[p]);
     int m = 0;

@@ -23,7 +23,10 @@ enum class ClipResult { Inside, Outside, Clipped };
 unsigned outcode(const ClipPlanes& planes, const Vec4& v);
 
 // Clips a triangle; writes the polygon (a convex fan, in order) to out and
-// returns its vertex count (0 when nothing is left).
+// returns its vertex count (0 when nothing is left). The double version is
+// what the binner uses; its inputs should be computed in double too.
+int clipTriangle(const ClipPlanes& planes, const glm::dvec4 in[3],
+                 Vec4 out[kMaxClippedVertices]);
 int clipTriangle(const ClipPlanes& planes, const Vec4 in[3], Vec4 out[kMaxClippedVertices]);
 
 }  // namespace tessera::raster

@@ -26,6 +26,7 @@ Expected<FrameGeometry> buildFrameGeometry(const Scene& scene, const FrameCamera
 
   FrameGeometry g;
   g.materials = scene.materials;
+  g.world_to_clip = glm::dmat4(camera.view_to_clip) * glm::dmat4(camera.world_to_view);
   g.clip.resize(first_vertex.back());
   g.world_position.resize(first_vertex.back());
   g.world_normal.resize(first_vertex.back());

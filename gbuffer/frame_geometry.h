@@ -27,6 +27,11 @@ struct FrameGeometry {
   std::vector<uint32_t> vertices;    // 3 per primitive, counter-clockwise front faces
   std::vector<uint32_t> material;    // index into materials
   std::vector<Material> materials;
+  // The camera's world-to-clip matrix in double: the clipper recomputes the
+  // clip coordinates of the triangles it cuts from world_position with it,
+  // since float clip coordinates of vertices 1e6 away are off by more than
+  // the near plane distance.
+  glm::dmat4 world_to_clip{1.0};
 
   // Gouraud colours per vertex, front and back side; filled by the lighting
   // stage when Gouraud shading is asked for (lighting/gouraud.h).
