@@ -5,9 +5,11 @@ target_sources(tessera PRIVATE
   frame_output.cpp
   gltf_loader.cpp
   mesh_normals.cpp
+  path_policy.cpp
   plane.cpp
   png_output.cpp
   progress.cpp
   render.cpp
+  resource_budget.cpp
   stats_json.cpp
 )

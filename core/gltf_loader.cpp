@@ -5,7 +5,14 @@
 // shapes of extras) is checked here, so bad input gives an Error naming the
 // file and the JSON path, never a crash. tinygltf's Value::Get asserts on the
 // wrong type, so every Get below is guarded by IsObject/IsArray/IsNumber/Has.
+//
+// tinygltf never touches the file system itself: the scene file is read
+// here, and its FsCallbacks are ours (PathPolicy, size limits, and no
+// wordexp path expansion -- CVE-2022-3008).
 #include "core/gltf_loader.h"
+
+#include "core/path_policy.h"
+#include "core/resource_budget.h"
 
 #include <algorithm>
 #include <bit>
@@ -14,7 +21,7 @@
 #include <cstdint>
 #include <cstring>
 #include <exception>
-#include <fstream>
+#include <limits>
 #include <new>
 #include <optional>
 #include <sstream>
@@ -71,11 +78,130 @@ std::string indexed(const std::string& array, size_t index) {
   return array + "[" + std::to_string(index) + "]";
 }
 
-// Textures are a later feature: every image is accepted without decoding, so
-// a textured model still loads. tinygltf itself still reports image files
-// that are missing, before it calls this.
-bool acceptImageWithoutDecoding(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                                const unsigned char*, int, void*) {
+// What one load may read and hold; tinygltf's FsCallbacks and image loader
+// get it as user data. The first refusal is kept so that the error reported
+// is ours (the policy's reason), not tinygltf's "File not found".
+struct LoadContext {
+  std::string file;  // the scene file, for messages
+  const PathPolicy* policy = nullptr;
+  std::string base;  // the folder given to tinygltf, absolute, ending in '/'
+  uint64_t max_file_bytes = 0;
+  uint64_t budget_left = 0;
+  uint64_t max_image_pixels = 0;
+  std::optional<Error> refusal;
+
+  void refuse(ErrorKind kind, const std::string& problem) {
+    if (!refusal) refusal = makeError(kind, file + ": " + problem);
+  }
+};
+
+// tinygltf looks a URI up as JoinPath(base, uri) and then as "./" + uri (the
+// working directory). The first becomes the policy's canonical path; the
+// second, and anything refused, becomes "" so FileExists says no.
+std::string expandFilePath(const std::string& joined, void* user) {
+  auto& ctx = *static_cast<LoadContext*>(user);
+  if (joined.size() <= ctx.base.size() || joined.compare(0, ctx.base.size(), ctx.base) != 0)
+    return "";
+  const std::string uri = joined.substr(ctx.base.size());
+  Expected<std::filesystem::path> resolved = ctx.policy->resolve(uri);
+  if (!resolved) {
+    ctx.refuse(ErrorKind::Scene, resolved.error().message);
+    return "";
+  }
+  return resolved->string();
+}
+
+bool fileExists(const std::string& path, void* user) {
+  auto& ctx = *static_cast<LoadContext*>(user);
+  if (path.empty()) return false;
+  std::error_code ec;
+  return ctx.policy->allows(std::filesystem::path(path)) &&
+         std::filesystem::is_regular_file(path, ec);
+}
+
+bool readWholeFile(std::vector<unsigned char>* out, std::string* err, const std::string& path,
+                   void* user) {
+  auto& ctx = *static_cast<LoadContext*>(user);
+  // Checked again: the path comes from expandFilePath, but a link may have
+  // been swapped in between.
+  std::error_code ec;
+  const std::filesystem::path canonical = std::filesystem::canonical(path, ec);
+  if (ec || !ctx.policy->allows(canonical)) {
+    ctx.refuse(ErrorKind::Scene, path + " is outside the scene's folder");
+    if (err) *err = "refused";
+    return false;
+  }
+  Expected<std::vector<unsigned char>> bytes =
+      readFileLimited(canonical, std::min(ctx.max_file_bytes, ctx.budget_left));
+  if (!bytes) {
+    ctx.refuse(bytes.error().kind, bytes.error().message + " (read for " + ctx.file + ")");
+    if (err) *err = bytes.error().message;
+    return false;
+  }
+  ctx.budget_left -= bytes->size();
+  *out = std::move(*bytes);
+  return true;
+}
+
+bool writeWholeFile(std::string* err, const std::string&, const std::vector<unsigned char>&,
+                    void*) {
+  if (err) *err = "tessera never writes through the scene loader";
+  return false;
+}
+
+uint32_t bigEndian32(const unsigned char* p) {
+  return (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) | p[3];
+}
+
+// Width and height from a PNG (IHDR) or baseline/progressive JPEG (SOFn)
+// header, without decoding; nullopt for anything else.
+std::optional<std::pair<uint32_t, uint32_t>> imageDimensions(const unsigned char* p, size_t n) {
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  if (n >= 24 && std::memcmp(p, kPng, 8) == 0 && std::memcmp(p + 12, "IHDR", 4) == 0)
+    return std::make_pair(bigEndian32(p + 16), bigEndian32(p + 20));
+  if (n >= 4 && p[0] == 0xFF && p[1] == 0xD8) {
+    size_t i = 2;
+    while (i + 9 <= n) {
+      if (p[i] != 0xFF) return std::nullopt;
+      const unsigned char marker = p[i + 1];
+      if (marker == 0xFF) {  // fill byte
+        ++i;
+        continue;
+      }
+      const size_t length = (size_t{p[i + 2]} << 8) | p[i + 3];
+      const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 &&
+                       marker != 0xCC;
+      if (sof) {
+        const uint32_t h = (uint32_t{p[i + 5]} << 8) | p[i + 6];
+        const uint32_t w = (uint32_t{p[i + 7]} << 8) | p[i + 8];
+        return std::make_pair(w, h);
+      }
+      if (length < 2) return std::nullopt;
+      i += 2 + length;
+    }
+  }
+  return std::nullopt;
+}
+
+// The one place images pass: textures are a later feature, so nothing is
+// decoded yet, but an image whose header asks for more than the pixel limit
+// is refused here, before any decoder would allocate. Images inside a
+// bufferView are checked after validation (SceneBuilder::checkImages):
+// tinygltf hands their bytes over without checking the view's range.
+bool checkImageWithoutDecoding(tinygltf::Image* image, const int index, std::string* err,
+                               std::string*, int, int, const unsigned char* bytes, int size,
+                               void* user) {
+  auto& ctx = *static_cast<LoadContext*>(user);
+  if (image->bufferView >= 0 || bytes == nullptr || size <= 0) return true;
+  const auto dims = imageDimensions(bytes, static_cast<size_t>(size));
+  if (dims && uint64_t{dims->first} * dims->second > ctx.max_image_pixels) {
+    ctx.refuse(ErrorKind::Resource,
+               "images[" + std::to_string(index) + "] is " + std::to_string(dims->first) + "x" +
+                   std::to_string(dims->second) + " pixels, over the limit of " +
+                   std::to_string(ctx.max_image_pixels));
+    if (err) *err += "image too large\n";
+    return false;
+  }
   return true;
 }
 
@@ -97,14 +223,18 @@ Material fromMetallicRoughness(Vec3 base, double metallic, double roughness, Vec
   return out;
 }
 
+// Finite once stored as float (the Scene's type): a double past FLT_MAX
+// would turn into Inf, and converting it is undefined behaviour besides.
+bool finiteFloat(double x) {
+  return std::isfinite(x) && std::abs(x) <= static_cast<double>(std::numeric_limits<float>::max());
+}
+
 bool finite(const glm::dmat4& m) {
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r)
-      if (!std::isfinite(m[c][r])) return false;
+      if (!finiteFloat(m[c][r])) return false;
   return true;
 }
-
-bool finiteFloat(double x) { return std::isfinite(static_cast<float>(x)); }
 
 // Which accessor shapes and component types a use accepts (glTF 2.0 3.7.2).
 enum class AccessorUse { Vec3Float, TexCoord, Index };
@@ -200,8 +330,12 @@ std::string lightTypeName(const std::string& type) { return "\"" + type + "\""; 
 // holds the state of that load only.
 class SceneBuilder {
  public:
-  SceneBuilder(std::string file, const tinygltf::Model& model, std::vector<std::string>& warnings)
-      : file_(std::move(file)), model_(model), warnings_(warnings) {}
+  SceneBuilder(std::string file, const tinygltf::Model& model, std::vector<std::string>& warnings,
+               uint64_t max_image_pixels)
+      : file_(std::move(file)),
+        model_(model),
+        warnings_(warnings),
+        max_image_pixels_(max_image_pixels) {}
 
   Status build(const LoadOptions& options, const std::string& fallback_name, Scene& scene);
 
@@ -211,6 +345,10 @@ class SceneBuilder {
   }
   void warn(const std::string& problem) { warnings_.push_back(file_ + ": " + problem); }
 
+  Status checkAsset() const;
+  Status checkIndices() const;
+  Status checkAccessors() const;
+  Status checkImages() const;
   Status checkExtensions();
   Status convertMaterials();
   Status convertMaterial(size_t index, Material& out);
@@ -239,6 +377,7 @@ class SceneBuilder {
   std::string file_;
   const tinygltf::Model& model_;
   std::vector<std::string>& warnings_;
+  uint64_t max_image_pixels_;
   Scene scene_;
   // Per glTF mesh and primitive: -2 not built yet, -1 skipped, else the index
   // in scene_.meshes, so a primitive used by several nodes is stored once.
@@ -412,6 +551,246 @@ Status SceneBuilder::readNumber(const Value& phong, const char* key, const std::
   if (!value.IsNumber() || !finiteFloat(value.GetNumberAsDouble()))
     return fail(path + ".extras.phong." + key + " must be a finite number");
   out = value.GetNumberAsDouble();
+  return {};
+}
+
+// glTF 2.0 only: asset.version "2.x" and a minVersion, if any, of 2.0.
+Status SceneBuilder::checkAsset() const {
+  const std::string& version = model_.asset.version;
+  auto isMinor = [](const std::string& text, size_t from) {
+    return from < text.size() && std::all_of(text.begin() + static_cast<std::ptrdiff_t>(from),
+                                              text.end(), [](unsigned char c) {
+                                                return std::isdigit(c) != 0;
+                                              });
+  };
+  if (version.size() < 3 || version[0] != '2' || version[1] != '.' || !isMinor(version, 2))
+    return fail("asset.version is \"" + version + "\"; only glTF 2.x is supported");
+  const std::string& min_version = model_.asset.minVersion;
+  if (!min_version.empty() && min_version != "2.0")
+    return fail("asset.minVersion is \"" + min_version + "\"; only glTF 2.0 is supported");
+  return {};
+}
+
+// Every index in the file names an element that exists, whether or not the
+// scene drawn uses it: node, mesh, accessor, bufferView, buffer, material,
+// texture, image, sampler, camera, light, skin.
+Status SceneBuilder::checkIndices() const {
+  // -1 is tinygltf's "absent"; `required` refuses it too.
+  auto ref = [&](int index, size_t size, const std::string& path, const char* what,
+                 bool required = false) -> Status {
+    if ((index == -1 && !required) || (index >= 0 && static_cast<size_t>(index) < size)) return {};
+    return fail(path + " refers to " + what + " " + std::to_string(index) +
+                ", which does not exist (the file has " + std::to_string(size) + ")");
+  };
+  const size_t accessors = model_.accessors.size();
+  for (size_t i = 0; i < accessors; ++i) {
+    const tinygltf::Accessor& a = model_.accessors[i];
+    const std::string path = indexed("accessors", i);
+    if (Status s = ref(a.bufferView, model_.bufferViews.size(), path + ".bufferView", "bufferView");
+        !s)
+      return s;
+    if (a.sparse.isSparse) {
+      if (Status s = ref(a.sparse.indices.bufferView, model_.bufferViews.size(),
+                         path + ".sparse.indices.bufferView", "bufferView", true);
+          !s)
+        return s;
+      if (Status s = ref(a.sparse.values.bufferView, model_.bufferViews.size(),
+                         path + ".sparse.values.bufferView", "bufferView", true);
+          !s)
+        return s;
+    }
+  }
+  for (size_t i = 0; i < model_.bufferViews.size(); ++i) {
+    const tinygltf::BufferView& v = model_.bufferViews[i];
+    const std::string path = indexed("bufferViews", i);
+    if (Status s = ref(v.buffer, model_.buffers.size(), path + ".buffer", "buffer", true); !s)
+      return s;
+    const size_t size = model_.buffers[static_cast<size_t>(v.buffer)].data.size();
+    if (v.byteOffset > size || v.byteLength > size - v.byteOffset)
+      return fail(path + " (byteOffset " + std::to_string(v.byteOffset) + ", byteLength " +
+                  std::to_string(v.byteLength) + ") runs past the end of " +
+                  indexed("buffers", static_cast<size_t>(v.buffer)) + " (" +
+                  std::to_string(size) + " bytes)");
+    // glTF 2.0 5.11: byteStride is 4..252, a multiple of 4, when present.
+    if (v.byteStride != 0 && (v.byteStride < 4 || v.byteStride > 252 || v.byteStride % 4 != 0))
+      return fail(path + ".byteStride " + std::to_string(v.byteStride) +
+                  " is not a multiple of 4 in [4, 252]");
+  }
+  for (size_t m = 0; m < model_.meshes.size(); ++m) {
+    const tinygltf::Mesh& mesh = model_.meshes[m];
+    for (size_t p = 0; p < mesh.primitives.size(); ++p) {
+      const tinygltf::Primitive& prim = mesh.primitives[p];
+      const std::string path = indexed("meshes", m) + indexed(".primitives", p);
+      for (const auto& [name, index] : prim.attributes)
+        if (Status s = ref(index, accessors, path + ".attributes." + name, "accessor", true); !s)
+          return s;
+      if (Status s = ref(prim.indices, accessors, path + ".indices", "accessor"); !s) return s;
+      if (Status s = ref(prim.material, model_.materials.size(), path + ".material", "material");
+          !s)
+        return s;
+      for (size_t t = 0; t < prim.targets.size(); ++t)
+        for (const auto& [name, index] : prim.targets[t])
+          if (Status s = ref(index, accessors, path + indexed(".targets", t) + "." + name,
+                             "accessor", true);
+              !s)
+            return s;
+    }
+  }
+  for (size_t i = 0; i < model_.materials.size(); ++i) {
+    const tinygltf::Material& mat = model_.materials[i];
+    const std::string path = indexed("materials", i);
+    const size_t textures = model_.textures.size();
+    const std::pair<int, const char*> refs[] = {
+        {mat.pbrMetallicRoughness.baseColorTexture.index,
+         ".pbrMetallicRoughness.baseColorTexture.index"},
+        {mat.pbrMetallicRoughness.metallicRoughnessTexture.index,
+         ".pbrMetallicRoughness.metallicRoughnessTexture.index"},
+        {mat.normalTexture.index, ".normalTexture.index"},
+        {mat.occlusionTexture.index, ".occlusionTexture.index"},
+        {mat.emissiveTexture.index, ".emissiveTexture.index"}};
+    for (const auto& [index, field] : refs)
+      if (Status s = ref(index, textures, path + field, "texture"); !s) return s;
+  }
+  for (size_t i = 0; i < model_.textures.size(); ++i) {
+    const tinygltf::Texture& t = model_.textures[i];
+    const std::string path = indexed("textures", i);
+    if (Status s = ref(t.source, model_.images.size(), path + ".source", "image"); !s) return s;
+    if (Status s = ref(t.sampler, model_.samplers.size(), path + ".sampler", "sampler"); !s)
+      return s;
+  }
+  for (size_t i = 0; i < model_.images.size(); ++i)
+    if (Status s = ref(model_.images[i].bufferView, model_.bufferViews.size(),
+                       indexed("images", i) + ".bufferView", "bufferView");
+        !s)
+      return s;
+  const size_t nodes = model_.nodes.size();
+  for (size_t i = 0; i < nodes; ++i) {
+    const tinygltf::Node& node = model_.nodes[i];
+    const std::string path = indexed("nodes", i);
+    if (Status s = ref(node.mesh, model_.meshes.size(), path + ".mesh", "mesh"); !s) return s;
+    if (Status s = ref(node.camera, model_.cameras.size(), path + ".camera", "camera"); !s)
+      return s;
+    if (Status s = ref(node.skin, model_.skins.size(), path + ".skin", "skin"); !s) return s;
+    for (size_t c = 0; c < node.children.size(); ++c)
+      if (Status s = ref(node.children[c], nodes, path + indexed(".children", c), "node", true); !s)
+        return s;
+    const auto ext = node.extensions.find("KHR_lights_punctual");
+    if (ext != node.extensions.end()) {
+      const Value& value = ext->second;
+      const std::string ext_path = path + ".extensions.KHR_lights_punctual.light";
+      if (!value.IsObject() || !value.Has("light") || !value.Get("light").IsNumber())
+        return fail(ext_path + " must be a light index");
+      const double light = value.Get("light").GetNumberAsDouble();
+      if (!(light >= 0.0) || light != std::floor(light) ||
+          light >= static_cast<double>(model_.lights.size()))
+        return fail(ext_path + " refers to light " + std::to_string(light) +
+                    ", which does not exist (the file has " +
+                    std::to_string(model_.lights.size()) + ")");
+    }
+  }
+  for (size_t i = 0; i < model_.scenes.size(); ++i)
+    for (size_t k = 0; k < model_.scenes[i].nodes.size(); ++k)
+      if (Status s = ref(model_.scenes[i].nodes[k], nodes,
+                         indexed("scenes", i) + indexed(".nodes", k), "node", true);
+          !s)
+        return s;
+  if (model_.defaultScene >= 0 && static_cast<size_t>(model_.defaultScene) >= model_.scenes.size())
+    return fail("scene refers to scene " + std::to_string(model_.defaultScene) +
+                ", which does not exist (the file has " + std::to_string(model_.scenes.size()) +
+                ")");
+  for (size_t i = 0; i < model_.skins.size(); ++i) {
+    const tinygltf::Skin& skin = model_.skins[i];
+    const std::string path = indexed("skins", i);
+    if (Status s = ref(skin.inverseBindMatrices, accessors, path + ".inverseBindMatrices",
+                       "accessor");
+        !s)
+      return s;
+    if (Status s = ref(skin.skeleton, nodes, path + ".skeleton", "node"); !s) return s;
+    for (size_t j = 0; j < skin.joints.size(); ++j)
+      if (Status s = ref(skin.joints[j], nodes, path + indexed(".joints", j), "node", true); !s)
+        return s;
+  }
+  for (size_t i = 0; i < model_.animations.size(); ++i) {
+    const tinygltf::Animation& anim = model_.animations[i];
+    const std::string path = indexed("animations", i);
+    for (size_t c = 0; c < anim.channels.size(); ++c) {
+      const std::string cpath = path + indexed(".channels", c);
+      if (Status s = ref(anim.channels[c].sampler, anim.samplers.size(), cpath + ".sampler",
+                         "sampler", true);
+          !s)
+        return s;
+      if (Status s = ref(anim.channels[c].target_node, nodes, cpath + ".target.node", "node");
+          !s)
+        return s;
+    }
+    for (size_t k = 0; k < anim.samplers.size(); ++k) {
+      const std::string spath = path + indexed(".samplers", k);
+      if (Status s = ref(anim.samplers[k].input, accessors, spath + ".input", "accessor", true); !s)
+        return s;
+      if (Status s = ref(anim.samplers[k].output, accessors, spath + ".output", "accessor", true);
+          !s)
+        return s;
+    }
+  }
+  return {};
+}
+
+// Every accessor's bytes lie inside its bufferView and buffer:
+// byteOffset + stride * (count - 1) + elementSize <= byteLength.
+Status SceneBuilder::checkAccessors() const {
+  for (size_t i = 0; i < model_.accessors.size(); ++i) {
+    const tinygltf::Accessor& a = model_.accessors[i];
+    const std::string path = indexed("accessors", i);
+    size_t component = 0;
+    switch (a.componentType) {
+      case TINYGLTF_COMPONENT_TYPE_BYTE:
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: component = 1; break;
+      case TINYGLTF_COMPONENT_TYPE_SHORT:
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: component = 2; break;
+      case TINYGLTF_COMPONENT_TYPE_INT:
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: component = 4; break;
+      default:
+        return fail(path + ".componentType " + std::to_string(a.componentType) +
+                    " is not a glTF component type");
+    }
+    size_t components = 0;
+    switch (a.type) {
+      case TINYGLTF_TYPE_SCALAR: components = 1; break;
+      case TINYGLTF_TYPE_VEC2: components = 2; break;
+      case TINYGLTF_TYPE_VEC3: components = 3; break;
+      case TINYGLTF_TYPE_VEC4: components = 4; break;
+      case TINYGLTF_TYPE_MAT2: components = 4; break;
+      case TINYGLTF_TYPE_MAT3: components = 9; break;
+      case TINYGLTF_TYPE_MAT4: components = 16; break;
+      default: return fail(path + ".type is not a glTF accessor type");
+    }
+    if (a.bufferView < 0) continue;
+    const unsigned char* data = nullptr;
+    size_t stride = 0;
+    if (Status s = viewBytes(a.bufferView, a.byteOffset, a.count, components * component,
+                             /*use_view_stride=*/true, path, data, stride);
+        !s)
+      return s;
+  }
+  return {};
+}
+
+// Images stored in a bufferView: tinygltf passes their bytes on unchecked;
+// here the view is known to be in range, so the header can be read.
+Status SceneBuilder::checkImages() const {
+  for (size_t i = 0; i < model_.images.size(); ++i) {
+    const tinygltf::Image& image = model_.images[i];
+    if (image.bufferView < 0) continue;
+    const tinygltf::BufferView& view = model_.bufferViews[static_cast<size_t>(image.bufferView)];
+    const tinygltf::Buffer& buffer = model_.buffers[static_cast<size_t>(view.buffer)];
+    const auto dims = imageDimensions(buffer.data.data() + view.byteOffset, view.byteLength);
+    if (dims && uint64_t{dims->first} * dims->second > max_image_pixels_)
+      return makeError(ErrorKind::Resource,
+                       file_ + ": " + indexed("images", i) + " is " +
+                           std::to_string(dims->first) + "x" + std::to_string(dims->second) +
+                           " pixels, over the limit of " + std::to_string(max_image_pixels_));
+  }
   return {};
 }
 
@@ -868,6 +1247,10 @@ Status SceneBuilder::visitNode(size_t node_index, const glm::dmat4& world) {
 
 Status SceneBuilder::build(const LoadOptions& options, const std::string& fallback_name,
                            Scene& scene) {
+  if (Status s = checkAsset(); !s.ok()) return s;
+  if (Status s = checkIndices(); !s.ok()) return s;
+  if (Status s = checkAccessors(); !s.ok()) return s;
+  if (Status s = checkImages(); !s.ok()) return s;
   if (Status s = checkExtensions(); !s.ok()) return s;
   if (Status s = convertMaterials(); !s.ok()) return s;
   if (Status s = checkHierarchy(); !s.ok()) return s;
@@ -936,41 +1319,90 @@ Status SceneBuilder::build(const LoadOptions& options, const std::string& fallba
 
 }  // namespace
 
-Expected<LoadedScene> loadGltf(const std::filesystem::path& path, const LoadOptions& options) {
-  const std::string file = path.string();
+Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
+                                         const std::string& name,
+                                         const std::filesystem::path& folder,
+                                         const LoadOptions& options) {
+  const std::string& file = name;
   auto fail = [&](const std::string& problem) {
     return makeError(ErrorKind::Scene, file + ": " + problem);
   };
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return fail("no such file");
-  if (!std::filesystem::is_regular_file(path, ec)) return fail("not a regular file");
-
-  // The content decides, not the extension: a .glb starts with "glTF".
-  char magic[4] = {};
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return fail("cannot open the file");
-    in.read(magic, sizeof magic);
-    if (in.gcount() < 4 && path.extension() == ".glb")
-      return fail("truncated: too short for a binary glTF file");
-  }
-  const bool binary = std::memcmp(magic, "glTF", 4) == 0;
-  std::string extension = path.extension().string();
+  const uint64_t budget = resolveMemoryBudget(options.memory_budget);
+  std::string extension = std::filesystem::path(name).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-  const bool looks_like_json = magic[0] == '{' || magic[0] == ' ' || magic[0] == '\n' ||
-                               magic[0] == '\r' || magic[0] == '\t' ||
-                               static_cast<unsigned char>(magic[0]) == 0xEF;  // UTF-8 BOM
+
+  // The content decides, not the extension: a .glb starts with "glTF".
+  const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
+  if (size < 4 && extension == ".glb") return fail("truncated: too short for a binary glTF file");
+  const unsigned char first = size > 0 ? data[0] : 0;
+  const bool looks_like_json = first == '{' || first == ' ' || first == '\n' || first == '\r' ||
+                               first == '\t' || first == 0xEF;  // UTF-8 BOM
   if (!binary && extension == ".glb" && !looks_like_json)
     return fail("not a binary glTF file (the first 4 bytes are not the magic \"glTF\")");
+  if (size == 0) return fail("the file is empty");
+  // tinygltf takes an unsigned int size; GLB cannot address more anyway.
+  if (size > UINT32_MAX) return makeError(ErrorKind::Resource, file + ": larger than 4 GiB");
+
+  uint64_t json_bytes = size;
+  if (binary) {
+    // The 12-byte header and the JSON chunk's 8-byte header (glTF 2.0 4.4).
+    if (size < 20)
+      return fail("truncated: " + std::to_string(size) +
+                  " bytes, too short for the 20-byte binary glTF header");
+    uint32_t version = 0, length = 0, json_length = 0;
+    std::memcpy(&version, data + 4, 4);
+    std::memcpy(&length, data + 8, 4);
+    std::memcpy(&json_length, data + 12, 4);
+    if (version != 2)
+      return fail("binary glTF version " + std::to_string(version) + "; only version 2 is supported");
+    if (length > size)
+      return fail("truncated: the header says " + std::to_string(length) + " bytes, the file has " +
+                  std::to_string(size));
+    if (length < 20 || uint64_t{json_length} + 20 > length)
+      return fail("the binary glTF header's length " + std::to_string(length) +
+                  " does not hold its JSON chunk of " + std::to_string(json_length) + " bytes");
+    json_bytes = json_length;
+  }
+  // The parsed JSON and the buffers decoded from it are held at once.
+  const uint64_t held = json_bytes * kJsonBytesFactor + size;
+  if (json_bytes > budget / kJsonBytesFactor || held > budget)
+    return makeError(ErrorKind::Resource,
+                     file + ": " + std::to_string(json_bytes) +
+                         " bytes of JSON would need about " + std::to_string(held >> 20) +
+                         " MiB to parse, over the memory budget of " +
+                         std::to_string(budget >> 20) + " MiB (set it with --memory-budget MB)");
+
+  std::error_code ec;
+  std::filesystem::path base = std::filesystem::absolute(folder.empty() ? "." : folder, ec);
+  if (ec) return fail("cannot resolve the scene's folder: " + ec.message());
+  const PathPolicy policy(base, options.allowed_paths);
+  LoadContext ctx;
+  ctx.file = file;
+  ctx.policy = &policy;
+  ctx.base = base.string();
+  if (ctx.base.empty() || ctx.base.back() != '/') ctx.base += '/';
+  ctx.max_file_bytes = options.max_file_bytes;
+  ctx.budget_left = budget - held;
+  ctx.max_image_pixels = options.max_image_pixels;
 
   try {
     tinygltf::TinyGLTF gltf;
-    gltf.SetImageLoader(&acceptImageWithoutDecoding, nullptr);
+    gltf.SetImageLoader(&checkImageWithoutDecoding, &ctx);
+    gltf.SetFsCallbacks(
+        tinygltf::FsCallbacks{&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, &ctx});
     tinygltf::Model model;
     std::string err, warn;
-    const bool ok = binary ? gltf.LoadBinaryFromFile(&model, &err, &warn, file)
-                           : gltf.LoadASCIIFromFile(&model, &err, &warn, file);
+    const unsigned int length = static_cast<unsigned int>(size);
+    // tinygltf's base_dir is joined to URIs as text; the trailing '/' is kept
+    // so that the prefix expandFilePath strips is exactly ctx.base.
+    const bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, data, length, ctx.base)
+                           : gltf.LoadASCIIFromString(&model, &err, &warn,
+                                                      reinterpret_cast<const char*>(data), length,
+                                                      ctx.base);
+    // Our own refusals (a path outside the folder, a size limit) say more
+    // than what tinygltf makes of them.
+    if (ctx.refusal) return *ctx.refusal;
     if (!ok) {
       const std::string detail = oneLine(err.empty() ? warn : err);
       return fail(detail.empty() ? std::string("tinygltf could not parse the file") : detail);
@@ -985,8 +1417,10 @@ Expected<LoadedScene> loadGltf(const std::filesystem::path& path, const LoadOpti
     for (const std::string& line : messageLines(warn))
       loaded.warnings.push_back(file + ": " + line);
 
-    SceneBuilder builder(file, model, loaded.warnings);
-    if (Status s = builder.build(options, path.stem().string(), loaded.scene); !s.ok())
+    SceneBuilder builder(file, model, loaded.warnings, options.max_image_pixels);
+    if (Status s = builder.build(options, std::filesystem::path(name).stem().string(),
+                                 loaded.scene);
+        !s.ok())
       return s.error();
     return loaded;
   } catch (const std::bad_alloc&) {
@@ -995,6 +1429,15 @@ Expected<LoadedScene> loadGltf(const std::filesystem::path& path, const LoadOpti
     // tinygltf and its JSON parser may throw on malformed input.
     return fail(oneLine(e.what()));
   }
+}
+
+Expected<LoadedScene> loadGltf(const std::filesystem::path& path, const LoadOptions& options) {
+  const std::string file = path.string();
+  const uint64_t budget = resolveMemoryBudget(options.memory_budget);
+  Expected<std::vector<unsigned char>> bytes =
+      readFileLimited(path, std::min(options.max_file_bytes, budget));
+  if (!bytes) return bytes.error();
+  return loadGltfFromMemory(bytes->data(), bytes->size(), file, path.parent_path(), options);
 }
 
 }  // namespace tessera
