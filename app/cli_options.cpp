@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <system_error>
 #include <string_view>
 
 namespace tessera::cli {
@@ -53,6 +55,7 @@ usage:
 
 exit codes:
   0 success, 2 usage error, 3 scene error, 4 output error, 5 resource limit
+  (1: an internal error, a bug worth reporting)
 )";
 }
 
@@ -88,16 +91,29 @@ shading (see SHADING.md):
 scene:
   --scene N                render scene N of the file (default: its default scene)
   --no-default-lights      do not add the default light rig to a scene without lights
+  --allow-path DIR         let buffer and image URIs name files under DIR too
+                           (by default only the scene's folder and below)
+
+limits:
+  --memory-budget MB       refuse (exit 5) a scene or frame needing more memory
+                           (default: half of the physical memory)
 
 exit codes:
   0 success, 2 usage error, 3 scene error, 4 output error, 5 resource limit
+  (1: an internal error, a bug worth reporting)
+  Messages are one line on stderr naming the file. Outputs are written to a
+  temporary file and renamed into place: a failure leaves no partial file.
 )";
 }
 
 std::filesystem::path variantPath(const std::filesystem::path& path, std::string_view variant) {
   std::filesystem::path out = path;
   const std::string ext = path.extension().string();
-  out.replace_extension(std::string(".") + std::string(variant) + ext);
+  // Appended piecewise: GCC 12's -Wrestrict misfires on a chain of operator+.
+  std::string extension = ".";
+  extension += variant;
+  extension += ext;
+  out.replace_extension(extension);
   return out;
 }
 
@@ -133,7 +149,8 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
       static const std::vector<std::string> kValued = {
           "-o", "--output", "--png", "--width", "--height", "--threads", "--tile",
           "--shading", "--specular", "--blinn-scale", "--ambient", "--aov", "--exposure",
-          "--stats", "--toon-bands", "--outline-width", "--scene"};
+          "--stats", "--toon-bands", "--outline-width", "--scene", "--allow-path",
+          "--memory-budget"};
       bool known = false;
       for (const std::string& k : kValued) known = known || k == a;
       if (!known) return usage("unknown option '" + a + "'; try 'tessera render --help'");
@@ -146,6 +163,19 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
         o.png = v;
       } else if (a == "--stats") {
         o.stats = v;
+      } else if (a == "--allow-path") {
+        std::error_code ec;
+        if (v.empty() || !std::filesystem::is_directory(v, ec))
+          return usage("--allow-path " + v + ": not a folder");
+        o.allow_paths.emplace_back(v);
+      } else if (a == "--memory-budget") {
+        uint64_t mb = 0;
+        const char* end = v.data() + v.size();
+        auto [ptr, ec] = std::from_chars(v.data(), end, mb);
+        // 2^44 MB is 16 EiB: anything above overflows bytes.
+        if (ec != std::errc() || ptr != end || mb == 0 || mb >= (uint64_t{1} << 44))
+          return usage("--memory-budget expects a size in MB >= 1, got '" + v + "'");
+        o.memory_budget = mb << 20;
       } else if (a == "--width" || a == "--height" || a == "--threads" || a == "--tile" ||
                  a == "--toon-bands" || a == "--outline-width" || a == "--scene") {
         Expected<int> n = parseInt(a, v);

@@ -2,6 +2,7 @@
 // tested alone).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -23,6 +24,9 @@ struct RenderOptions {
   float exposure = 0.0f;
   int scene_index = -1;
   bool quiet = false;
+  // Folders besides the scene's own that its buffers and images may come from.
+  std::vector<std::filesystem::path> allow_paths;
+  uint64_t memory_budget = 0;  // bytes; 0: core/resource_budget.h's default
 };
 
 enum class Command { Help, RenderHelp, Version, Render };

@@ -1,17 +1,22 @@
 // tessera: the command-line tool. Parses arguments, loads the scene,
 // renders every variant asked for from one raster pass, writes the files.
-// Messages are one line on stderr; the exit code says what failed.
+// Messages are one line on stderr; the exit code says what failed (2 usage,
+// 3 scene, 4 output, 5 resource limit; 1 only for an internal error).
 #include <chrono>
 #include <cstdio>
+#include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
 #include <OpenEXR/ImfThreading.h>
 
 #include "app/cli_options.h"
+#include "core/atomic_file.h"
 #include "core/frame_output.h"
 #include "core/gltf_loader.h"
 #include "core/render.h"
+#include "core/resource_budget.h"
 #include "core/stats_json.h"
 
 namespace {
@@ -27,13 +32,39 @@ int fail(const tessera::Error& e) {
   return static_cast<int>(e.kind);
 }
 
+// Every file the run will write, so a missing or unwritable folder is an
+// output error before the render, not after it.
+std::vector<std::filesystem::path> outputPaths(const tessera::cli::RenderOptions& options) {
+  using tessera::cli::variantPath;
+  std::vector<std::filesystem::path> paths;
+  const bool several = options.settings.variants.size() > 1;
+  for (tessera::ShadingVariant v : options.settings.variants) {
+    const std::string_view name = tessera::variantName(v);
+    paths.push_back(several ? variantPath(options.exr, name) : options.exr);
+    if (options.png) paths.push_back(several ? variantPath(*options.png, name) : *options.png);
+  }
+  if (options.stats) paths.push_back(*options.stats);
+  return paths;
+}
+
 int runRender(const tessera::cli::RenderOptions& options) {
   using namespace tessera;
   const auto t_total = Clock::now();
   StageTimings timings;
 
+  // AtomicFile::create makes (and its destructor removes) the temporary file
+  // the real write will use: the same checks, nothing left behind.
+  for (const std::filesystem::path& out : outputPaths(options)) {
+    Expected<AtomicFile> probe = AtomicFile::create(out);
+    if (!probe) return fail(probe.error());
+  }
+
   auto t0 = Clock::now();
-  Expected<LoadedScene> loaded = loadGltf(options.scene, LoadOptions{options.scene_index});
+  LoadOptions load_options;
+  load_options.scene_index = options.scene_index;
+  load_options.allowed_paths = options.allow_paths;
+  load_options.memory_budget = options.memory_budget;
+  Expected<LoadedScene> loaded = loadGltf(options.scene, load_options);
   if (!loaded) return fail(loaded.error());
   timings.load = msSince(t0);
   if (!options.quiet) {
@@ -43,6 +74,10 @@ int runRender(const tessera::cli::RenderOptions& options) {
   Progress progress(!options.quiet);
   RenderSettings settings = options.settings;
   settings.progress = &progress;
+  if (Status s = checkFrameBudget(loaded->scene, settings, options.memory_budget,
+                                  options.scene.string());
+      !s)
+    return fail(s.error());
   Expected<Frame> frame = render(loaded->scene, settings);
   if (!frame) return fail(frame.error());
   if (!options.quiet) {
@@ -91,7 +126,17 @@ int main(int argc, char** argv) {
       std::puts("tessera 0.1.0");
       return 0;
     case Command::Render:
-      return runRender(parsed->render);
+      // Errors are values; an exception here is out of memory or a bug.
+      try {
+        return runRender(parsed->render);
+      } catch (const std::bad_alloc&) {
+        return fail(tessera::makeError(tessera::ErrorKind::Resource,
+                                       parsed->render.scene.string() + ": out of memory"));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "tessera: %s: internal error: %s\n",
+                     parsed->render.scene.string().c_str(), e.what());
+        return 1;
+      }
   }
   return 0;
 }

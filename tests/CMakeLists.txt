@@ -1,6 +1,7 @@
 include(GoogleTest)
 
 add_executable(tessera_tests
+  test_bad_input.cpp
   test_cli.cpp
   test_clip.cpp
   test_default_scene.cpp
