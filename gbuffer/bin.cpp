@@ -7,6 +7,7 @@
 
 #include "gbuffer/clip.h"
 #include "gbuffer/limits.h"
+#include "gbuffer/pass_clock.h"
 
 namespace tessera::raster {
 
@@ -105,20 +106,26 @@ void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& pl
 
 }  // namespace
 
-BinnedFrame binTriangles(const FrameGeometry& geometry, const TileGrid& grid) {
+BinnedFrame binTriangles(const FrameGeometry& geometry, const TileGrid& grid, PassClock* clock) {
   BinnedFrame frame;
   frame.grid = grid;
   const size_t prims = geometry.primitiveCount();
   const size_t chunk_count = (prims + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
-  frame.chunks.resize(chunk_count);
-  std::vector<BinStats> chunk_stats(chunk_count);
+  std::vector<BinStats> chunk_stats;
   const ClipPlanes planes = ClipPlanes::forImage(grid.width, grid.height);
+  {
+    BusyScope serial(clock);
+    frame.chunks.resize(chunk_count);
+    chunk_stats.resize(chunk_count);
+  }
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
+    BusyScope busy(clock);
     std::vector<uint32_t> scratch;
     const size_t first = c * kTrianglesPerChunk;
     const size_t last = std::min(prims, first + kTrianglesPerChunk);
     binChunk(geometry, grid, planes, first, last, frame.chunks[c], chunk_stats[c], scratch);
   });
+  BusyScope serial(clock);
   for (const BinStats& s : chunk_stats) frame.stats.add(s);
   return frame;
 }

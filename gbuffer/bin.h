@@ -15,6 +15,10 @@
 #include "gbuffer/setup.h"
 
 namespace tessera::raster {
+struct PassClock;
+}
+
+namespace tessera::raster {
 
 struct TileGrid {
   int width = 0, height = 0;  // image
@@ -49,7 +53,9 @@ struct BinnedFrame {
   BinStats stats;
 };
 
-// Runs in parallel inside the caller's task arena.
-BinnedFrame binTriangles(const FrameGeometry& geometry, const TileGrid& grid);
+// Runs in parallel inside the caller's task arena; adds its work to clock
+// (gbuffer/pass_clock.h) when given one.
+BinnedFrame binTriangles(const FrameGeometry& geometry, const TileGrid& grid,
+                         PassClock* clock = nullptr);
 
 }  // namespace tessera::raster

@@ -1,39 +1,65 @@
 #include "gbuffer/gbuffer_pass.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 
 #include <tbb/parallel_for.h>
 
+#include "gbuffer/pass_clock.h"
 #include "gbuffer/raster_tile.h"
 #include "gbuffer/resolve.h"
 
 namespace tessera {
 namespace {
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
 }  // namespace
 
+double GBufferPassStats::singleThreadFraction(int threads) const {
+  if (threads < 2 || total_ms <= 0.0) return 1.0;
+  const double one = (double(threads) * total_ms - busy_ms) / double(threads - 1);
+  return std::clamp(one / total_ms, 0.0, 1.0);
+}
+
 GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera& camera,
                                const RasterSettings& settings, GBuffer& gbuffer) {
   GBufferPassStats stats;
-  gbuffer.allocate(camera.width, camera.height, settings.gouraud);
+  raster::PassClock clock;
+  const auto start = Clock::now();
+  {
+    raster::BusyScope busy(&clock);  // its parallel fill is not counted: conservative
+    gbuffer.allocate(camera.width, camera.height, settings.gouraud);
+  }
+  stats.allocate_ms = msSince(start);
 
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = Clock::now();
   const raster::TileGrid grid(camera.width, camera.height, settings.tile_size);
-  const raster::BinnedFrame frame = raster::binTriangles(geometry, grid);
+  raster::BinnedFrame frame = raster::binTriangles(geometry, grid, &clock);
   stats.bins = frame.stats;
   stats.bin_ms = msSince(t0);
 
-  t0 = std::chrono::steady_clock::now();
+  t0 = Clock::now();
+  std::atomic<uint64_t> fragments{0};
   // One task per tile (grain 1): tiles are uneven, so let oneTBB balance them.
   tbb::parallel_for(0, grid.tileCount(), [&](int tile) {
-    raster::rasterTile(frame, tile, gbuffer);
+    raster::BusyScope busy(&clock);
+    fragments.fetch_add(raster::rasterTile(frame, tile, gbuffer), std::memory_order_relaxed);
     raster::resolveTile(geometry, camera, raster::tileRect(grid, tile), gbuffer);
   });
+  {
+    raster::BusyScope busy(&clock);  // freeing the bins
+    raster::BinnedFrame done = std::move(frame);
+  }
   stats.raster_ms = msSince(t0);
+  stats.fragments = fragments.load();
+  stats.total_ms = msSince(start);
+  stats.busy_ms = double(clock.busy_ns.load()) * 1e-6;
   return stats;
 }
 

@@ -3,6 +3,8 @@
 // sets the thread count.
 #pragma once
 
+#include <cstdint>
+
 #include "core/frame_camera.h"
 #include "gbuffer/bin.h"
 #include "gbuffer/frame_geometry.h"
@@ -17,8 +19,16 @@ struct RasterSettings {
 
 struct GBufferPassStats {
   raster::BinStats bins;
+  uint64_t fragments = 0;  // samples inside a triangle, before the depth test
+  double allocate_ms = 0.0;
   double bin_ms = 0.0;
   double raster_ms = 0.0;  // rasterize + resolve
+  double total_ms = 0.0;   // the whole pass, wall time
+  double busy_ms = 0.0;    // summed over threads (gbuffer/pass_clock.h)
+
+  // Upper bound on the fraction of total_ms during which only one thread
+  // worked, for a pass run on `threads` threads.
+  double singleThreadFraction(int threads) const;
 };
 
 GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera& camera,

@@ -13,10 +13,10 @@ TileRect tileRect(const TileGrid& grid, int tile) {
                   std::min(grid.height, y0 + grid.tile_size)};
 }
 
-void rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& gbuffer) {
+uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& gbuffer) {
   const int x_begin = std::max(s.min_x, rect.x0), x_end = std::min(s.max_x + 1, rect.x1);
   const int y_begin = std::max(s.min_y, rect.y0), y_end = std::min(s.max_y + 1, rect.y1);
-  if (x_begin >= x_end || y_begin >= y_end) return;
+  if (x_begin >= x_end || y_begin >= y_end) return 0;
 
   // Edge i runs from vertex i to vertex i+1. E is evaluated exactly at the
   // first pixel centre and stepped by its integer gradient.
@@ -34,12 +34,14 @@ void rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& gbuff
   const int width = gbuffer.width;
   float* depth = gbuffer.depth.data();
   uint32_t* visibility = gbuffer.visibility.data();
+  uint64_t fragments = 0;
   for (int y = y_begin; y < y_end; ++y) {
     int64_t e0 = row_e[0], e1 = row_e[1], e2 = row_e[2];
     const float dy = float(y) + 0.5f - s.y0f;
     const size_t row = size_t(y) * size_t(width);
     for (int x = x_begin; x < x_end; ++x) {
       if ((e0 | e1 | e2) >= 0) {  // all three non-negative
+        ++fragments;
         const float z = s.depth0 + s.depth_dx * (float(x) + 0.5f - s.x0f) + s.depth_dy * dy;
         const size_t p = row + size_t(x);
         if (z > depth[p]) {
@@ -53,15 +55,18 @@ void rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& gbuff
     }
     for (int i = 0; i < 3; ++i) row_e[i] += step_y[i];
   }
+  return fragments;
 }
 
-void rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer) {
+uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer) {
   const TileRect rect = tileRect(frame.grid, tile);
+  uint64_t fragments = 0;
   for (const ChunkBins& chunk : frame.chunks) {
     for (uint32_t e = chunk.tile_offsets[tile]; e < chunk.tile_offsets[tile + 1]; ++e) {
-      rasterTriangle(chunk.setups[chunk.entries[e]], rect, gbuffer);
+      fragments += rasterTriangle(chunk.setups[chunk.entries[e]], rect, gbuffer);
     }
   }
+  return fragments;
 }
 
 }  // namespace tessera::raster

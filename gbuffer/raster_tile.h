@@ -16,10 +16,12 @@ struct TileRect {
 };
 TileRect tileRect(const TileGrid& grid, int tile);
 
-// Rasterizes one triangle over the part of it inside rect.
-void rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& gbuffer);
+// Rasterizes one triangle over the part of it inside rect; returns the
+// number of samples inside it (before the depth test).
+uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& gbuffer);
 
-// Rasterizes every chunk's triangles binned to tile t, in draw order.
-void rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer);
+// Rasterizes every chunk's triangles binned to tile t, in draw order;
+// returns the samples inside triangles.
+uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer);
 
 }  // namespace tessera::raster

@@ -1,0 +1,40 @@
+// Busy-time accounting of the G-buffer pass, to measure how much of it runs
+// on one thread. Every piece of work (a serial section on the calling
+// thread, or one parallel task) adds its duration to busy_ns. With T threads
+// and a wall time W during which at least one thread works, the time with
+// exactly one thread busy is at most (T W - busy) / (T - 1): each moment with
+// k >= 2 busy threads adds k to busy but at most T, so this bound counts
+// scheduling gaps and tail imbalance as single-threaded too (conservative).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+
+namespace tessera::raster {
+
+struct PassClock {
+  std::atomic<int64_t> busy_ns{0};
+};
+
+// Adds the scope's duration to clock (when not null).
+class BusyScope {
+ public:
+  explicit BusyScope(PassClock* clock)
+      : clock_(clock), t0_(clock ? std::chrono::steady_clock::now()
+                                 : std::chrono::steady_clock::time_point{}) {}
+  ~BusyScope() {
+    if (!clock_) return;
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                        std::chrono::steady_clock::now() - t0_).count();
+    clock_->busy_ns.fetch_add(int64_t(ns), std::memory_order_relaxed);
+  }
+  BusyScope(const BusyScope&) = delete;
+  BusyScope& operator=(const BusyScope&) = delete;
+
+ private:
+  PassClock* clock_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+}  // namespace tessera::raster
