@@ -12,7 +12,13 @@ struct RgbaImage {
   Plane<float> r, g, b, a;
 
   RgbaImage() = default;
-  RgbaImage(int w, int h) : width(w), height(h) {
+  RgbaImage(int w, int h) { reset(w, h); }
+
+  // Sizes the image and clears it to transparent black, reusing the planes'
+  // memory when the size is unchanged (a fresh 1080p image costs page faults).
+  void reset(int w, int h) {
+    width = w;
+    height = h;
     const size_t n = size_t(w) * size_t(h);
     r.assign(n, 0.0f);
     g.assign(n, 0.0f);

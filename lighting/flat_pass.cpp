@@ -11,7 +11,7 @@ namespace tessera {
 
 void shadeFlat(const GBuffer& gb, const FrameGeometry& g, const FrameCamera& camera,
                const LightSet& lights, const ShadingSettings& settings, RgbaImage& out) {
-  out = RgbaImage(gb.width, gb.height);
+  out.reset(gb.width, gb.height);
   // Slot 2 * prim + side: which (primitive, side) pairs some pixel shows.
   const size_t slots = 2 * g.primitiveCount();
   std::unique_ptr<std::atomic<uint8_t>[]> visible(new std::atomic<uint8_t>[slots]);

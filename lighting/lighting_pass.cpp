@@ -75,7 +75,7 @@ void shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const LightSet&
     }
   }
   if (n == 0) return;
-  const int padded = (n + 15) / 16 * 16;
+  const int padded = (n + kTileBlock - 1) / kTileBlock * kTileBlock;
   for (int i = n; i < padded; ++i) {  // inert lanes: finite values, results unused
     s.in.px[i] = s.in.py[i] = s.in.pz[i] = 0.0f;
     s.in.nx[i] = s.in.ny[i] = 0.0f;
@@ -104,7 +104,7 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
                            const ShadingSettings& settings, const LightingOptions& options,
                            RgbaImage& out, Plane<float>* light_count) {
   LightingStats stats;
-  out = RgbaImage(gb.width, gb.height);
+  out.reset(gb.width, gb.height);
   if (light_count) light_count->assign(gb.pixelCount(), 0.0f);
   const LightingTileGrid grid(gb.width, gb.height, std::clamp(options.tile_size, 4, 32));
 
@@ -155,7 +155,7 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
 }
 
 void copyGouraud(const GBuffer& gb, RgbaImage& out) {
-  out = RgbaImage(gb.width, gb.height);
+  out.reset(gb.width, gb.height);
   tbb::parallel_for(size_t(0), gb.pixelCount(), [&](size_t p) {
     if (!isCovered(gb.visibility[p])) return;
     writePixel(out, p, gb.gouraud.get(p));

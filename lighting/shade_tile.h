@@ -20,9 +20,12 @@
 namespace tessera {
 
 inline constexpr int kMaxTilePixels = 32 * 32;
+inline constexpr int kTileBlock = 32;
 
 struct alignas(64) TileShadingInput {
-  int count = 0;  // pixels used, padded up to a multiple of 16 with zero-material pixels
+  // Pixels used, padded with inert pixels up to a multiple of kTileBlock,
+  // the most pixels one kernel step shades (2 vectors of 16 lanes).
+  int count = 0;
   alignas(64) float px[kMaxTilePixels], py[kMaxTilePixels], pz[kMaxTilePixels];
   alignas(64) float nx[kMaxTilePixels], ny[kMaxTilePixels], nz[kMaxTilePixels];
   alignas(64) float vx[kMaxTilePixels], vy[kMaxTilePixels], vz[kMaxTilePixels];

@@ -18,102 +18,142 @@ namespace {
 
 #include "lighting/fast_pow.h"
 
+// U vectors of pixels are shaded together: their dependency chains (the
+// pow is ~45 dependent operations) are independent, so the core overlaps
+// them. U = 1 ran latency-bound at about one instruction per cycle.
 template <bool kBlinn, bool kGlAmbient>
 void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint32_t* lights,
                    size_t light_count, TileShadingOutput& out) {
   using F = typename V::F;
+  using M = typename V::M;
+  constexpr int U = V::kWidth == 1 ? 4 : 2;
   const F zero = V::set1(0.0f), one = V::set1(1.0f), two = V::set1(2.0f);
-  for (int i = 0; i < in.count; i += V::kWidth) {
-    const F px = V::load(in.px + i), py = V::load(in.py + i), pz = V::load(in.pz + i);
-    const F nx = V::load(in.nx + i), ny = V::load(in.ny + i), nz = V::load(in.nz + i);
-    const F vx = V::load(in.vx + i), vy = V::load(in.vy + i), vz = V::load(in.vz + i);
-    const F alpha = V::load(in.alpha + i);
-    const F n_dot_v = V::fma(nx, vx, V::fma(ny, vy, nz * vz));
-    F dr = zero, dg = zero, db = zero, sr = zero, sg = zero, sb = zero;
-    F ar = zero, ag = zero, ab = zero;
+  for (int i0 = 0; i0 < in.count; i0 += U * V::kWidth) {
+    F px[U], py[U], pz[U], nx[U], ny[U], nz[U], vx[U], vy[U], vz[U], alpha[U], n_dot_v[U];
+    F dr[U], dg[U], db[U], sr[U], sg[U], sb[U], ar[U], ag[U], ab[U];
+    for (int u = 0; u < U; ++u) {
+      const int i = i0 + u * V::kWidth;
+      px[u] = V::load(in.px + i), py[u] = V::load(in.py + i), pz[u] = V::load(in.pz + i);
+      nx[u] = V::load(in.nx + i), ny[u] = V::load(in.ny + i), nz[u] = V::load(in.nz + i);
+      vx[u] = V::load(in.vx + i), vy[u] = V::load(in.vy + i), vz[u] = V::load(in.vz + i);
+      alpha[u] = V::load(in.alpha + i);
+      n_dot_v[u] = V::fma(nx[u], vx[u], V::fma(ny[u], vy[u], nz[u] * vz[u]));
+      dr[u] = dg[u] = db[u] = sr[u] = sg[u] = sb[u] = ar[u] = ag[u] = ab[u] = zero;
+    }
 
     for (size_t k = 0; k < light_count; ++k) {
       const uint32_t j = lights[k];
-      F lx, ly, lz, weight;
+      F lx[U], ly[U], lz[U], weight[U];
       if (L.kind[j] == LightSoA::kDistant) {
-        lx = V::set1(-L.sx[j]);
-        ly = V::set1(-L.sy[j]);
-        lz = V::set1(-L.sz[j]);
-        weight = one;
+        for (int u = 0; u < U; ++u) {
+          lx[u] = V::set1(-L.sx[j]);
+          ly[u] = V::set1(-L.sy[j]);
+          lz[u] = V::set1(-L.sz[j]);
+          weight[u] = one;
+        }
       } else {
-        const F tx = V::set1(L.px[j]) - px, ty = V::set1(L.py[j]) - py,
-                tz = V::set1(L.pz[j]) - pz;
-        const F d2 = V::max(V::fma(tx, tx, V::fma(ty, ty, tz * tz)), V::set1(1e-30f));
-        const auto reached = V::lt(d2, V::set1(L.radius2[j]));
-        if (!V::any(reached)) continue;
-        const F inv_d = V::rsqrt(d2);
-        const F d = d2 * inv_d;
-        lx = tx * inv_d;
-        ly = ty * inv_d;
-        lz = tz * inv_d;
-        weight = V::rcp(V::fma(V::fma(V::set1(L.att_c[j]), d, V::set1(L.att_b[j])), d,
-                               V::set1(L.att_a[j])));
+        const F qx = V::set1(L.px[j]), qy = V::set1(L.py[j]), qz = V::set1(L.pz[j]);
+        const F radius2 = V::set1(L.radius2[j]);
+        F d2[U];
+        M reached[U];
+        bool any_reached = false;
+        for (int u = 0; u < U; ++u) {
+          lx[u] = qx - px[u];
+          ly[u] = qy - py[u];
+          lz[u] = qz - pz[u];
+          d2[u] = V::max(V::fma(lx[u], lx[u], V::fma(ly[u], ly[u], lz[u] * lz[u])), V::set1(1e-30f));
+          reached[u] = V::lt(d2[u], radius2);
+          any_reached = any_reached || V::any(reached[u]);
+        }
+        if (!any_reached) continue;
+        const F a = V::set1(L.att_a[j]), b = V::set1(L.att_b[j]), c = V::set1(L.att_c[j]);
+        for (int u = 0; u < U; ++u) {
+          const F inv_d = V::rsqrt(d2[u]);
+          const F d = d2[u] * inv_d;
+          lx[u] = lx[u] * inv_d;
+          ly[u] = ly[u] * inv_d;
+          lz[u] = lz[u] * inv_d;
+          weight[u] = V::rcp(V::fma(V::fma(c, d, b), d, a));
+        }
         if (L.inv_range2[j] > 0.0f) {  // the range window
-          const F q2 = d2 * V::set1(L.inv_range2[j]);
-          const F w = V::max(one - q2 * q2, zero);
-          weight = weight * w * w;
+          const F inv_r2 = V::set1(L.inv_range2[j]);
+          for (int u = 0; u < U; ++u) {
+            const F q2 = d2[u] * inv_r2;
+            const F w = V::max(one - q2 * q2, zero);
+            weight[u] = weight[u] * w * w;
+          }
         }
         if (L.kind[j] == LightSoA::kSpot) {
-          const F cos_t = -V::fma(lx, V::set1(L.sx[j]), V::fma(ly, V::set1(L.sy[j]),
-                                                               lz * V::set1(L.sz[j])));
-          F cone;
-          if (L.hard_edged[j]) {
-            cone = V::select(V::lt(cos_t, V::set1(L.cos_outer[j])), zero, one);
-          } else {
-            const F t = V::min(V::max((cos_t - V::set1(L.cos_outer[j])) * V::set1(L.inv_cone[j]),
-                                      zero), one);
-            cone = t * t;
+          const F sx = V::set1(L.sx[j]), sy = V::set1(L.sy[j]), sz = V::set1(L.sz[j]);
+          const F cos_o = V::set1(L.cos_outer[j]), inv_cone = V::set1(L.inv_cone[j]);
+          for (int u = 0; u < U; ++u) {
+            const F cos_t = -V::fma(lx[u], sx, V::fma(ly[u], sy, lz[u] * sz));
+            F cone;
+            if (L.hard_edged[j]) {
+              cone = V::select(V::lt(cos_t, cos_o), zero, one);
+            } else {
+              const F t = V::min(V::max((cos_t - cos_o) * inv_cone, zero), one);
+              cone = t * t;
+            }
+            if (L.exponent[j] != 0.0f) {
+              cone = cone * fastPow<V>(V::max(cos_t, zero), V::set1(L.exponent[j]));
+            }
+            weight[u] = weight[u] * cone;
           }
-          if (L.exponent[j] != 0.0f) {
-            cone = cone * fastPow<V>(V::max(cos_t, zero), V::set1(L.exponent[j]));
-          }
-          weight = weight * cone;
         }
-        weight = V::select(reached, weight, zero);
+        for (int u = 0; u < U; ++u) weight[u] = V::select(reached[u], weight[u], zero);
       }
-      const F l_dot_n = V::fma(lx, nx, V::fma(ly, ny, lz * nz));
-      if constexpr (kGlAmbient) {
-        ar = V::fma(weight, V::set1(L.la_r[j]), ar);
-        ag = V::fma(weight, V::set1(L.la_g[j]), ag);
-        ab = V::fma(weight, V::set1(L.la_b[j]), ab);
+      F l_dot_n[U];
+      M lit[U];
+      bool any_lit = false;
+      for (int u = 0; u < U; ++u) {
+        l_dot_n[u] = V::fma(lx[u], nx[u], V::fma(ly[u], ny[u], lz[u] * nz[u]));
+        if constexpr (kGlAmbient) {
+          ar[u] = V::fma(weight[u], V::set1(L.la_r[j]), ar[u]);
+          ag[u] = V::fma(weight[u], V::set1(L.la_g[j]), ag[u]);
+          ab[u] = V::fma(weight[u], V::set1(L.la_b[j]), ab[u]);
+        }
+        lit[u] = V::gt(l_dot_n[u], zero);
+        any_lit = any_lit || V::any(lit[u]);
       }
-      const auto lit = V::gt(l_dot_n, zero);
-      if (!V::any(lit)) continue;
-      const F wd = weight * V::max(l_dot_n, zero);
-      dr = V::fma(wd, V::set1(L.ld_r[j]), dr);
-      dg = V::fma(wd, V::set1(L.ld_g[j]), dg);
-      db = V::fma(wd, V::set1(L.ld_b[j]), db);
-
-      const F l_dot_v = V::fma(lx, vx, V::fma(ly, vy, lz * vz));
-      F base;
-      if constexpr (kBlinn) {
-        // n.h with h = (l + v)/|l + v| and |l + v|^2 = 2 + 2 l.v for unit l, v.
-        const F len2 = V::fma(two, l_dot_v, two);
-        base = (l_dot_n + n_dot_v) * V::rsqrt(V::max(len2, V::set1(1e-30f)));
-        base = V::select(V::gt(len2, zero), base, zero);
-      } else {
-        base = V::fma(two * l_dot_n, n_dot_v, -l_dot_v);  // r.v, r = 2(l.n)n - l
+      if (!any_lit) continue;
+      const F ld_r = V::set1(L.ld_r[j]), ld_g = V::set1(L.ld_g[j]), ld_b = V::set1(L.ld_b[j]);
+      const F ls_r = V::set1(L.ls_r[j]), ls_g = V::set1(L.ls_g[j]), ls_b = V::set1(L.ls_b[j]);
+      for (int u = 0; u < U; ++u) {
+        const F wd = weight[u] * V::max(l_dot_n[u], zero);
+        dr[u] = V::fma(wd, ld_r, dr[u]);
+        dg[u] = V::fma(wd, ld_g, dg[u]);
+        db[u] = V::fma(wd, ld_b, db[u]);
+        const F l_dot_v = V::fma(lx[u], vx[u], V::fma(ly[u], vy[u], lz[u] * vz[u]));
+        F base;
+        if constexpr (kBlinn) {
+          // n.h with h = (l + v)/|l + v| and |l + v|^2 = 2 + 2 l.v for unit l, v.
+          const F len2 = V::fma(two, l_dot_v, two);
+          base = (l_dot_n[u] + n_dot_v[u]) * V::rsqrt(V::max(len2, V::set1(1e-30f)));
+          base = V::select(V::gt(len2, zero), base, zero);
+        } else {
+          base = V::fma(two * l_dot_n[u], n_dot_v[u], -l_dot_v);  // r.v, r = 2(l.n)n - l
+        }
+        const F spec =
+            V::select(lit[u], fastPow<V>(V::min(V::max(base, zero), one), alpha[u]), zero);
+        const F ws = weight[u] * spec;
+        sr[u] = V::fma(ws, ls_r, sr[u]);
+        sg[u] = V::fma(ws, ls_g, sg[u]);
+        sb[u] = V::fma(ws, ls_b, sb[u]);
       }
-      const F spec = V::select(lit, fastPow<V>(V::min(V::max(base, zero), one), alpha), zero);
-      const F ws = weight * spec;
-      sr = V::fma(ws, V::set1(L.ls_r[j]), sr);
-      sg = V::fma(ws, V::set1(L.ls_g[j]), sg);
-      sb = V::fma(ws, V::set1(L.ls_b[j]), sb);
     }
-    V::store(out.d_r + i, dr);
-    V::store(out.d_g + i, dg);
-    V::store(out.d_b + i, db);
-    V::store(out.s_r + i, sr);
-    V::store(out.s_g + i, sg);
-    V::store(out.s_b + i, sb);
-    V::store(out.a_r + i, ar);
-    V::store(out.a_g + i, ag);
-    V::store(out.a_b + i, ab);
+    for (int u = 0; u < U; ++u) {
+      const int i = i0 + u * V::kWidth;
+      V::store(out.d_r + i, dr[u]);
+      V::store(out.d_g + i, dg[u]);
+      V::store(out.d_b + i, db[u]);
+      V::store(out.s_r + i, sr[u]);
+      V::store(out.s_g + i, sg[u]);
+      V::store(out.s_b + i, sb[u]);
+      V::store(out.a_r + i, ar[u]);
+      V::store(out.a_g + i, ag[u]);
+      V::store(out.a_b + i, ab[u]);
+    }
   }
 }
 

@@ -1,0 +1,159 @@
+// The many-light benchmark (issue 5): the lighting pass of a ~250k-triangle
+// field at 1920x1080 on two threads, for 1 to 1,048,576 point and spot
+// lights, with culling none / tiles / clusters.
+//
+//   build/bench/tessera_bench_lighting --benchmark_repetitions=3 \
+//       --benchmark_report_aggregates_only=true
+//
+// Counters: cull_ms (tile bounds + light lists), evals/s (light-pixel
+// evaluations per second, the list length summed over covered pixels),
+// lights/px (their average). BM_LightingDense gives the kernel's
+// efficiency: its flop rate as a fraction of BM_FmaPeak, counting 107 flops
+// per evaluation (see lighting/shade_tile_kernel.inc).
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <benchmark/benchmark.h>
+#include <tbb/task_arena.h>
+
+#include "bench/fma_peak.h"
+#include "bench/many_lights_scene.h"
+#include "core/frame_camera.h"
+#include "gbuffer/frame_geometry.h"
+#include "gbuffer/gbuffer_pass.h"
+#include "lighting/lighting_pass.h"
+
+namespace tessera::bench {
+namespace {
+
+constexpr int kThreads = 2;  // performance is measured on two cores
+constexpr double kFlopsPerEvaluation = 107.0;
+
+tbb::task_arena& arena() {
+  static tbb::task_arena a(kThreads);
+  return a;
+}
+
+struct Field {
+  Scene scene;
+  FrameCamera camera;
+  GBuffer gbuffer;
+};
+
+// Rasterized once for every benchmark.
+Field& field() {
+  static std::unique_ptr<Field> f = [] {
+    auto out = std::make_unique<Field>();
+    out->scene = fieldScene();
+    out->camera = makeFrameCamera(*out->scene.camera, 1920, 1080);
+    arena().execute([&] {
+      Expected<FrameGeometry> g = buildFrameGeometry(out->scene, out->camera);
+      renderGBuffer(*g, out->camera, RasterSettings{}, out->gbuffer);
+    });
+    return out;
+  }();
+  return *f;
+}
+
+double& fmaPeak() {
+  static double peak = 0.0;
+  return peak;
+}
+
+void BM_FmaPeak(benchmark::State& state) {
+  FmaPeak p{0.0, ""};
+  for (auto _ : state) arena().execute([&] { p = measureFmaPeak(0.5); });
+  fmaPeak() = p.gflops;
+  state.counters["GFLOP/s"] = p.gflops;
+  state.SetLabel(p.isa);
+}
+
+void BM_Lighting(benchmark::State& state, CullingMode mode) {
+  Field& f = field();
+  Scene scene = f.scene;
+  addFieldLights(scene, int(state.range(0)));
+  const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
+  LightingOptions options;
+  options.culling = mode;
+  RgbaImage image;
+  LightingStats stats;
+  double cull_ms = 0.0;
+  for (auto _ : state) {
+    arena().execute([&] {
+      stats = shadeGBuffer(f.gbuffer, f.camera, lights, ShadingSettings{}, options, image);
+    });
+    cull_ms += stats.bounds_ms + stats.cull_ms;
+  }
+  state.counters["cull_ms"] = benchmark::Counter(cull_ms / double(state.iterations()));
+  state.counters["evals/s"] = benchmark::Counter(double(stats.light_pixel_evaluations),
+                                                 benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["lights/px"] = stats.averageLightsPerPixel();
+  state.SetLabel(std::string(isaName(options.isa)));
+}
+
+// The dense case: every light reaches every pixel (point lights of range
+// 1000 over a 48-unit field), so every counted evaluation is real work and
+// the efficiency figure is the kernel's own.
+void BM_LightingDense(benchmark::State& state) {
+  Field& f = field();
+  Scene scene = f.scene;
+  addFieldLights(scene, int(state.range(0)));
+  for (Light& l : scene.lights) {
+    l.type = LightType::Point;
+    l.range = 1000.0f;
+    l.attenuation = Vec3(1.0f, 0.0f, 0.0005f);
+  }
+  const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
+  LightingOptions options;
+  options.culling = CullingMode::None;
+  RgbaImage image;
+  LightingStats stats;
+  double shade_ms = 0.0;
+  for (auto _ : state) {
+    arena().execute([&] {
+      stats = shadeGBuffer(f.gbuffer, f.camera, lights, ShadingSettings{}, options, image);
+    });
+    shade_ms += stats.shade_ms;
+  }
+  const double seconds = shade_ms * 1e-3 / double(state.iterations());
+  const double rate = double(stats.light_pixel_evaluations) / seconds;
+  state.counters["evals/s"] = rate;
+  if (fmaPeak() > 0.0) {
+    state.counters["efficiency"] = rate * kFlopsPerEvaluation / (fmaPeak() * 1e9);
+  }
+  state.SetLabel(std::string(isaName(options.isa)));
+}
+
+void registerAll() {
+  benchmark::RegisterBenchmark("BM_FmaPeak", BM_FmaPeak)->Iterations(1)->UseRealTime();
+  benchmark::RegisterBenchmark("BM_LightingDense", BM_LightingDense)
+      ->Arg(256)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  const long counts[] = {1, 16, 256, 1024, 4096, 16384, 65536, 262144, 1048576};
+  for (CullingMode mode : {CullingMode::None, CullingMode::Tiles, CullingMode::Clusters}) {
+    for (long n : counts) {
+      // Without culling, every pixel evaluates every light: past 4096 lights
+      // a frame takes many seconds and tells nothing new.
+      if (mode == CullingMode::None && n > 4096) continue;
+      const std::string name = "BM_Lighting/" + std::string(cullingName(mode));
+      benchmark::RegisterBenchmark(name.c_str(), BM_Lighting, mode)
+          ->Arg(n)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime()
+          ->MeasureProcessCPUTime();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tessera::bench
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  tessera::bench::registerAll();
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
