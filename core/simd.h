@@ -11,6 +11,11 @@
 // lane mask, I an int32 vector. +, - and * work on F directly (GCC and Clang
 // treat the intrinsic types as vector types).
 //
+// Lane masks as plain bits (bit i = lane i, uint32_t) serve the rasterizer:
+// maskBits/signBits make them, loadMasked/storeMasked* touch only those
+// lanes (unaligned addresses allowed), so a row segment at an image or tile
+// edge never reads or writes a neighbour's pixels.
+//
 // Each kernel translation unit includes this header inside no namespace but
 // its own code inside an ISA-specific namespace, so no inline function
 // compiled with wider instructions can be picked by the linker for another.
@@ -59,6 +64,13 @@ struct Scalar {
   static I orI(I a, I b) { return a | b; }
   static I srl23(I a) { return int32_t(uint32_t(a) >> 23); }
   static I sll23(I a) { return int32_t(uint32_t(a) << 23); }
+  static I laneIndex() { return 0; }
+  static I mulI(I a, I b) { return int32_t(uint32_t(a) * uint32_t(b)); }
+  static uint32_t maskBits(M m) { return m ? 1u : 0u; }
+  static uint32_t signBits(I a) { return a < 0 ? 1u : 0u; }
+  static F loadMasked(const float* p, uint32_t bits) { return bits ? *p : 0.0f; }
+  static void storeMasked(float* p, uint32_t bits, F v) { if (bits) *p = v; }
+  static void storeMaskedI(uint32_t* p, uint32_t bits, I v) { if (bits) *p = uint32_t(v); }
 };
 
 #if defined(__AVX2__) && defined(__FMA__)
@@ -101,6 +113,19 @@ struct Avx2 {
   static I orI(I a, I b) { return _mm256_or_si256(a, b); }
   static I srl23(I a) { return _mm256_srli_epi32(a, 23); }
   static I sll23(I a) { return _mm256_slli_epi32(a, 23); }
+  static I laneIndex() { return _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7); }
+  static I mulI(I a, I b) { return _mm256_mullo_epi32(a, b); }
+  static uint32_t maskBits(M m) { return uint32_t(_mm256_movemask_ps(m)); }
+  static uint32_t signBits(I a) { return uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(a))); }
+  static I laneMask(uint32_t bits) {  // all ones in the lanes whose bit is set
+    const I lane_bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    return _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(bits)), lane_bit), lane_bit);
+  }
+  static F loadMasked(const float* p, uint32_t bits) { return _mm256_maskload_ps(p, laneMask(bits)); }
+  static void storeMasked(float* p, uint32_t bits, F v) { _mm256_maskstore_ps(p, laneMask(bits), v); }
+  static void storeMaskedI(uint32_t* p, uint32_t bits, I v) {
+    _mm256_maskstore_epi32(reinterpret_cast<int*>(p), laneMask(bits), v);
+  }
 };
 #endif
 
@@ -144,6 +169,17 @@ struct Avx512 {
   static I orI(I a, I b) { return _mm512_or_si512(a, b); }
   static I srl23(I a) { return _mm512_srli_epi32(a, 23); }
   static I sll23(I a) { return _mm512_slli_epi32(a, 23); }
+  static I laneIndex() {
+    return _mm512_set_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+  }
+  static I mulI(I a, I b) { return _mm512_mullo_epi32(a, b); }
+  static uint32_t maskBits(M m) { return uint32_t(m); }
+  static uint32_t signBits(I a) { return uint32_t(_mm512_cmplt_epi32_mask(a, _mm512_setzero_si512())); }
+  static F loadMasked(const float* p, uint32_t bits) { return _mm512_maskz_loadu_ps(__mmask16(bits), p); }
+  static void storeMasked(float* p, uint32_t bits, F v) { _mm512_mask_storeu_ps(p, __mmask16(bits), v); }
+  static void storeMaskedI(uint32_t* p, uint32_t bits, I v) {
+    _mm512_mask_storeu_epi32(p, __mmask16(bits), v);
+  }
 };
 #endif
 

@@ -5,6 +5,23 @@ target_sources(tessera PRIVATE
   gbuffer.cpp
   gbuffer_pass.cpp
   raster_tile.cpp
+  raster_tile_scalar.cpp
   resolve.cpp
   setup.cpp
 )
+
+# The tile walk (raster_tile_kernel.inc) compiled per instruction set, flags
+# on those files only, chosen at run time by CPU detection; TESSERA_SIMD=OFF
+# builds only the portable scalar kernel. -ffp-contract=off keeps the depth
+# arithmetic operation for operation equal to the reference walk's.
+set_source_files_properties(raster_tile.cpp raster_tile_scalar.cpp TARGET_DIRECTORY tessera
+                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+if(TESSERA_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(tessera PRIVATE raster_tile_avx2.cpp raster_tile_avx512.cpp)
+  set_source_files_properties(raster_tile_avx2.cpp TARGET_DIRECTORY tessera PROPERTIES
+                              COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off")
+  set_source_files_properties(raster_tile_avx512.cpp TARGET_DIRECTORY tessera PROPERTIES
+                              COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off;-Wno-maybe-uninitialized")
+  set_property(SOURCE raster_tile.cpp TARGET_DIRECTORY tessera APPEND PROPERTY
+               COMPILE_DEFINITIONS "TESSERA_HAVE_AVX2=1;TESSERA_HAVE_AVX512=1")
+endif()

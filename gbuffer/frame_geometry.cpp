@@ -55,13 +55,17 @@ Expected<FrameGeometry> buildFrameGeometry(const Scene& scene, const FrameCamera
                       });
     const size_t p0 = first_prim[i];
     const uint32_t base = uint32_t(v0);
-    for (size_t t = 0; t < mesh.triangleCount(); ++t) {
-      uint32_t* out = &g.vertices[3 * (p0 + t)];
-      out[0] = base + mesh.indices[3 * t];
-      out[1] = base + mesh.indices[3 * t + (mirrored ? 2 : 1)];
-      out[2] = base + mesh.indices[3 * t + (mirrored ? 1 : 2)];
-      g.material[p0 + t] = mesh.material;
-    }
+    // In parallel too: one instance of a million triangles must not serialise the frame.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.triangleCount(), 8192),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t t = r.begin(); t != r.end(); ++t) {
+                          uint32_t* out = &g.vertices[3 * (p0 + t)];
+                          out[0] = base + mesh.indices[3 * t];
+                          out[1] = base + mesh.indices[3 * t + (mirrored ? 2 : 1)];
+                          out[2] = base + mesh.indices[3 * t + (mirrored ? 1 : 2)];
+                          g.material[p0 + t] = mesh.material;
+                        }
+                      });
   });
   return g;
 }

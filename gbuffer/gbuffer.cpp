@@ -23,4 +23,11 @@ void GBuffer::allocate(int w, int h, bool with_gouraud) {
   }
 }
 
+void GBuffer::reshape(int w, int h, bool with_gouraud) {
+  const size_t n = size_t(w) * size_t(h);
+  const bool same = w == width && h == height && depth.size() == n && shininess.size() == n &&
+                    (with_gouraud ? gouraud.x.size() == n : gouraud.x.empty());
+  if (!same) allocate(w, h, with_gouraud);
+}
+
 }  // namespace tessera

@@ -67,6 +67,10 @@ struct GBuffer {
 
   // Sizes every plane and clears it to the empty value.
   void allocate(int w, int h, bool with_gouraud);
+  // Sizes every plane as allocate does, but when the buffer already has this
+  // shape leaves the values as they are: for the G-buffer pass, which
+  // writes every plane at every pixel, tile by tile in parallel.
+  void reshape(int w, int h, bool with_gouraud);
 };
 
 }  // namespace tessera

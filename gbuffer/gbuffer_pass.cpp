@@ -33,8 +33,11 @@ GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera&
   raster::PassClock clock;
   const auto start = Clock::now();
   {
-    raster::BusyScope busy(&clock);  // its parallel fill is not counted: conservative
-    gbuffer.allocate(camera.width, camera.height, settings.gouraud);
+    // A fresh buffer is filled (first touched) in parallel by core/plane; a
+    // reused one is left as it is, since each tile task clears and writes
+    // its own pixels. The parallel fill is not counted as busy: conservative.
+    raster::BusyScope busy(&clock);
+    gbuffer.reshape(camera.width, camera.height, settings.gouraud);
   }
   stats.allocate_ms = msSince(start);
 
@@ -49,7 +52,7 @@ GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera&
   // One task per tile (grain 1): tiles are uneven, so let oneTBB balance them.
   tbb::parallel_for(0, grid.tileCount(), [&](int tile) {
     raster::BusyScope busy(&clock);
-    fragments.fetch_add(raster::rasterTile(frame, tile, gbuffer), std::memory_order_relaxed);
+    fragments.fetch_add(raster::rasterTile(frame, tile, gbuffer, settings.isa), std::memory_order_relaxed);
     raster::resolveTile(geometry, camera, raster::tileRect(grid, tile), gbuffer);
   });
   {

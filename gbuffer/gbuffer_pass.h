@@ -9,12 +9,15 @@
 #include "gbuffer/bin.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer.h"
+#include "gbuffer/raster_kernel.h"
 
 namespace tessera {
 
 struct RasterSettings {
   int tile_size = 64;
   bool gouraud = false;  // resolve the vertex-lit colours (FrameGeometry::vertex_colour_*)
+  // The tile walk: the widest SIMD kernel by default; every choice writes the same bits.
+  raster::RasterIsa isa = raster::bestRasterIsa();
 };
 
 struct GBufferPassStats {

@@ -3,8 +3,86 @@
 #include <algorithm>
 
 #include "gbuffer/limits.h"
+#include "gbuffer/raster_kernel.h"
 
 namespace tessera::raster {
+
+// Each kernel translation unit defines one of these.
+#define TESSERA_DECLARE_RASTER_KERNEL(ns)                                                      \
+  namespace ns {                                                                               \
+  uint64_t rasterTriangles(const TriangleSetup*, const uint32_t*, size_t, const TileRect&,     \
+                           float*, uint32_t*, int);                                            \
+  }
+TESSERA_DECLARE_RASTER_KERNEL(raster_scalar)
+#if TESSERA_HAVE_AVX2
+TESSERA_DECLARE_RASTER_KERNEL(raster_avx2)
+#endif
+#if TESSERA_HAVE_AVX512
+TESSERA_DECLARE_RASTER_KERNEL(raster_avx512)
+#endif
+#undef TESSERA_DECLARE_RASTER_KERNEL
+
+std::string_view rasterIsaName(RasterIsa isa) {
+  switch (isa) {
+    case RasterIsa::Reference: return "reference";
+    case RasterIsa::Scalar: return "scalar";
+    case RasterIsa::Avx2: return "avx2";
+    case RasterIsa::Avx512: return "avx512";
+  }
+  return "?";
+}
+
+bool rasterIsaAvailable(RasterIsa isa) {
+  switch (isa) {
+    case RasterIsa::Reference:
+    case RasterIsa::Scalar:
+      return true;
+    case RasterIsa::Avx2:
+#if TESSERA_HAVE_AVX2 && defined(__x86_64__)
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#else
+      return false;
+#endif
+    case RasterIsa::Avx512:
+#if TESSERA_HAVE_AVX512 && defined(__x86_64__)
+      return __builtin_cpu_supports("avx512f");
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+RasterIsa bestRasterIsa() {
+  static const RasterIsa best = rasterIsaAvailable(RasterIsa::Avx512) ? RasterIsa::Avx512
+                                : rasterIsaAvailable(RasterIsa::Avx2) ? RasterIsa::Avx2
+                                                                      : RasterIsa::Scalar;
+  return best;
+}
+
+uint64_t rasterTrianglesKernel(RasterIsa isa, const TriangleSetup* setups,
+                               const uint32_t* entries, size_t count, const TileRect& rect,
+                               float* depth, uint32_t* visibility, int width) {
+  switch (isa) {
+    case RasterIsa::Reference: {
+      uint64_t fragments = 0;
+      for (size_t k = 0; k < count; ++k) {
+        fragments += rasterTriangle(setups[entries[k]], rect, depth, visibility, width);
+      }
+      return fragments;
+    }
+#if TESSERA_HAVE_AVX512
+    case RasterIsa::Avx512:
+      return raster_avx512::rasterTriangles(setups, entries, count, rect, depth, visibility, width);
+#endif
+#if TESSERA_HAVE_AVX2
+    case RasterIsa::Avx2:
+      return raster_avx2::rasterTriangles(setups, entries, count, rect, depth, visibility, width);
+#endif
+    default:
+      return raster_scalar::rasterTriangles(setups, entries, count, rect, depth, visibility, width);
+  }
+}
 
 TileRect tileRect(const TileGrid& grid, int tile) {
   const int tx = tile % grid.tiles_x, ty = tile / grid.tiles_x;
@@ -14,6 +92,11 @@ TileRect tileRect(const TileGrid& grid, int tile) {
 }
 
 uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& gbuffer) {
+  return rasterTriangle(s, rect, gbuffer.depth.data(), gbuffer.visibility.data(), gbuffer.width);
+}
+
+uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, float* depth,
+                        uint32_t* visibility, int width) {
   const int x_begin = std::max(s.min_x, rect.x0), x_end = std::min(s.max_x + 1, rect.x1);
   const int y_begin = std::max(s.min_y, rect.y0), y_end = std::min(s.max_y + 1, rect.y1);
   if (x_begin >= x_end || y_begin >= y_end) return 0;
@@ -31,9 +114,6 @@ uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& g
     step_y[i] = dx * kSubpixelScale;
   }
 
-  const int width = gbuffer.width;
-  float* depth = gbuffer.depth.data();
-  uint32_t* visibility = gbuffer.visibility.data();
   uint64_t fragments = 0;
   for (int y = y_begin; y < y_end; ++y) {
     int64_t e0 = row_e[0], e1 = row_e[1], e2 = row_e[2];
@@ -58,13 +138,24 @@ uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& g
   return fragments;
 }
 
-uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer) {
+void clearTile(const TileRect& rect, GBuffer& gbuffer) {
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    const size_t row = gbuffer.index(rect.x0, y), n = size_t(rect.x1 - rect.x0);
+    std::fill_n(gbuffer.depth.data() + row, n, -1.0f);
+    std::fill_n(gbuffer.visibility.data() + row, n, kNoPrimitive);
+  }
+}
+
+uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer, RasterIsa isa) {
   const TileRect rect = tileRect(frame.grid, tile);
+  clearTile(rect, gbuffer);
   uint64_t fragments = 0;
   for (const ChunkBins& chunk : frame.chunks) {
-    for (uint32_t e = chunk.tile_offsets[tile]; e < chunk.tile_offsets[tile + 1]; ++e) {
-      fragments += rasterTriangle(chunk.setups[chunk.entries[e]], rect, gbuffer);
-    }
+    const uint32_t first = chunk.tile_offsets[tile], last = chunk.tile_offsets[tile + 1];
+    if (first == last) continue;
+    fragments += rasterTrianglesKernel(isa, chunk.setups.data(), chunk.entries.data() + first,
+                                       last - first, rect, gbuffer.depth.data(),
+                                       gbuffer.visibility.data(), gbuffer.width);
   }
   return fragments;
 }

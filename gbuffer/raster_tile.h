@@ -7,6 +7,7 @@
 
 #include "gbuffer/bin.h"
 #include "gbuffer/gbuffer.h"
+#include "gbuffer/raster_kernel.h"
 
 namespace tessera::raster {
 
@@ -18,10 +19,18 @@ TileRect tileRect(const TileGrid& grid, int tile);
 
 // Rasterizes one triangle over the part of it inside rect; returns the
 // number of samples inside it (before the depth test).
+// This is the reference the SIMD kernels (gbuffer/raster_kernel.h) are
+// tested against.
 uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& gbuffer);
+uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, float* depth,
+                        uint32_t* visibility, int width);
 
-// Rasterizes every chunk's triangles binned to tile t, in draw order;
-// returns the samples inside triangles.
-uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer);
+// Sets rect's depth to -1 and visibility to kNoPrimitive.
+void clearTile(const TileRect& rect, GBuffer& gbuffer);
+
+// Clears tile t, then rasterizes every chunk's triangles binned to it, in
+// draw order, with the given walk; returns the samples inside triangles.
+uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer,
+                    RasterIsa isa = bestRasterIsa());
 
 }  // namespace tessera::raster

@@ -20,6 +20,11 @@ namespace tessera::raster {
 bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, const DVec3& p2,
                              DVec3& bary);
 
+// Writes every plane at every pixel of rect: the attributes where a
+// primitive is visible, the empty values (GBuffer::allocate's) elsewhere.
+// The barycentrics are Moller-Trumbore's with the per-primitive terms
+// hoisted (resolve.cpp); in double, they match the exact intersection to
+// about 1e-12 relative for any triangle that is not edge-on to the ray.
 void resolveTile(const FrameGeometry& geometry, const FrameCamera& camera, const TileRect& rect,
                  GBuffer& gbuffer);
 

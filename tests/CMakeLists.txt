@@ -10,6 +10,7 @@ add_executable(tessera_tests
   test_light_culling.cpp
   test_light_terms.cpp
   test_raster_coverage.cpp
+  test_raster_kernels.cpp
   test_render_closed_form.cpp
   test_shade_tile.cpp
 )
