@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/image.h"
+#include "core/math.h"
 #include "gbuffer/gbuffer.h"
 
 namespace tessera {
@@ -18,12 +19,25 @@ namespace tessera {
 //   Normal   N.X N.Y N.Z       world-space shading normal
 //   Position P.X P.Y P.Z       world-space position
 //   Albedo   albedo.R/G/B      kd
-enum class Aov { Depth, Normal, Position, Albedo };
+//   LightCount lightcount.Y    lights evaluated per pixel (Frame::light_count)
+enum class Aov { Depth, Normal, Position, Albedo, LightCount };
 
-std::optional<Aov> parseAov(std::string_view name);  // z, normal, position, albedo
+// z, normal, position, albedo, lightcount
+std::optional<Aov> parseAov(std::string_view name);
 
+// light_count is needed (non-empty) when aovs holds Aov::LightCount.
 Status writeFrameExr(const std::filesystem::path& path, const RgbaImage& beauty,
-                     const GBuffer& gbuffer, const std::vector<Aov>& aovs);
+                     const GBuffer& gbuffer, const std::vector<Aov>& aovs,
+                     const Plane<float>* light_count = nullptr);
+
+// The light-count heat map every tiled-shading paper shows: black where
+// nothing is drawn, then dark blue (1 light) through green and yellow to red
+// at `max_count` (0: the frame's maximum) and beyond.
+Status writeHeatmapPng(const std::filesystem::path& path, const GBuffer& gbuffer,
+                       const Plane<float>& light_count, float max_count = 0.0f);
+
+// The heat map's colour for t in [0, 1], display (sRGB) values in [0, 1].
+Vec3 heatmapColour(float t);
 
 Status writeFramePng(const std::filesystem::path& path, const RgbaImage& beauty,
                      float exposure);

@@ -32,5 +32,7 @@ Status writePng(const std::filesystem::path& path, int width, int height, const 
 
 // sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
 float linearToSrgb(float linear);
+// Its inverse, for display colours that must come out of writePng unchanged.
+float srgbToLinear(float encoded);
 
 }  // namespace tessera

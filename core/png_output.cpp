@@ -112,6 +112,12 @@ float linearToSrgb(float linear) {
   return static_cast<float>(encoded);
 }
 
+float srgbToLinear(float encoded) {
+  const double x = encoded;
+  const double linear = x <= 0.04045 ? x / 12.92 : std::pow((x + 0.055) / 1.055, 2.4);
+  return static_cast<float>(linear);
+}
+
 Status writePng(const std::filesystem::path& path, int width, int height, const float* r,
                 const float* g, const float* b, float exposure) {
   auto usage = [&](const std::string& problem) {

@@ -7,6 +7,7 @@ add_executable(tessera_tests
   test_default_scene.cpp
   test_gltf_loader.cpp
   test_image_output.cpp
+  test_light_count_output.cpp
   test_light_culling.cpp
   test_light_terms.cpp
   test_raster_coverage.cpp
