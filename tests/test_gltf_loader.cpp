@@ -15,6 +15,9 @@
 #include <gtest/gtest.h>
 
 #include "core/gltf_loader.h"
+#include "core/path_policy.h"
+#include "core/resource_budget.h"
+#include "gbuffer/gbuffer.h"
 #include "core/scene.h"
 
 namespace tessera {
@@ -1099,6 +1102,127 @@ TEST_F(GltfSampleModels, GdxSpotLightTestHasOneSpotLight) {
   // The light sits at its parent node's translation.
   expectVec3Near(spot.position, {1.4642665f, 3.7217090f, -1.5675578f});
   EXPECT_NEAR(glm::length(spot.direction), 1.0f, 1e-5f);
+}
+
+
+// --- limits and the path policy (core/path_policy.h, core/resource_budget.h) ---
+
+class GltfLimits : public GltfLoader {};
+
+TEST_F(GltfLimits, PathPolicyKeepsUrisInsideTheSceneFolder) {
+  fs::create_directories(dir_ / "scene" / "sub");
+  fs::create_directories(dir_ / "other");
+  std::ofstream(dir_ / "scene" / "sub" / "a.bin") << "x";
+  std::ofstream(dir_ / "other" / "b.bin") << "x";
+  const PathPolicy policy(dir_ / "scene", {});
+  EXPECT_TRUE(policy.resolve("sub/a.bin").ok());
+  EXPECT_TRUE(policy.resolve("sub/../sub/a.bin").ok());
+  for (const char* uri : {"../other/b.bin", "/etc/passwd", "file:///etc/passwd",
+                          "http://example.com/a.bin", "", "sub/../../other/b.bin"}) {
+    const Expected<fs::path> r = policy.resolve(uri);
+    EXPECT_FALSE(r.ok()) << uri;
+    if (!r.ok()) {
+      EXPECT_EQ(r.error().kind, ErrorKind::Scene);
+    }
+  }
+  // A folder allowed by the caller, and nothing outside it.
+  const PathPolicy wider(dir_ / "scene", {dir_ / "other"});
+  EXPECT_TRUE(wider.resolve("../other/b.bin").ok());
+  EXPECT_FALSE(wider.resolve("../../etc/passwd").ok());
+  // A folder whose name merely starts like an allowed one is not inside it.
+  fs::create_directories(dir_ / "scene2");
+  std::ofstream(dir_ / "scene2" / "c.bin") << "x";
+  EXPECT_FALSE(policy.resolve("../scene2/c.bin").ok());
+}
+
+TEST_F(GltfLimits, AllowedPathsLetABufferOutsideTheFolderIn) {
+  GltfBuilder b;
+  const int pos = b.addVec3(kTriangle);
+  fs::create_directories(dir_ / "scene");
+  fs::create_directories(dir_ / "data");
+  std::ofstream(dir_ / "data" / "t.bin", std::ios::binary)
+      .write(reinterpret_cast<const char*>(b.bin().data()),
+             static_cast<std::streamsize>(b.bin().size()));
+  const fs::path scene = write("scene/t.gltf", b.json(oneMeshScene(primitive(pos)), "../data/t.bin"));
+  expectRefused(loadGltf(scene), "t.gltf", "outside the scene's folder");
+  LoadOptions options;
+  options.allowed_paths = {dir_ / "data"};
+  const Expected<LoadedScene> loaded = loadGltf(scene, options);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  EXPECT_EQ(loaded->scene.meshes.size(), 1u);
+}
+
+TEST_F(GltfLimits, FromMemoryMatchesFromFile) {
+  GltfBuilder b;
+  const int pos = b.addVec3(kTriangle);
+  const std::string json = b.json(oneMeshScene(primitive(pos)));
+  const Expected<LoadedScene> loaded = loadGltfFromMemory(
+      reinterpret_cast<const unsigned char*>(json.data()), json.size(), "mem.gltf", dir_);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  ASSERT_EQ(loaded->scene.meshes.size(), 1u);
+  EXPECT_EQ(loaded->scene.meshes[0].positions.size(), 3u);
+  const std::vector<uint8_t> glb = b.glb(oneMeshScene(primitive(pos)));
+  EXPECT_TRUE(loadGltfFromMemory(glb.data(), glb.size(), "mem.glb", dir_).ok());
+}
+
+TEST_F(GltfLimits, FileOverTheLimitsIsAResourceError) {
+  GltfBuilder b;
+  const int pos = b.addVec3(kTriangle);
+  const fs::path scene = write("big.gltf", b.json(oneMeshScene(primitive(pos))));
+  LoadOptions small_file;
+  small_file.max_file_bytes = 64;
+  Expected<LoadedScene> r = loadGltf(scene, small_file);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::Resource) << r.error().message;
+  EXPECT_NE(r.error().message.find("big.gltf"), std::string::npos);
+  LoadOptions small_budget;
+  small_budget.memory_budget = 4096;  // the JSON alone needs kJsonBytesFactor x its size
+  r = loadGltf(scene, small_budget);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::Resource) << r.error().message;
+}
+
+TEST_F(GltfLimits, EveryAccessorIsBoundsCheckedEvenWhenUnused) {
+  GltfBuilder b;
+  const int pos = b.addVec3(kTriangle);
+  b.addAccessorJson(R"({"bufferView":0,"componentType":5126,"count":99,"type":"VEC3"})");
+  expectRefused(loadGltf(write("unused.gltf", b.json(oneMeshScene(primitive(pos))))), "unused.gltf",
+                "accessors[1]");
+}
+
+TEST_F(GltfLimits, VersionOtherThanTwoIsRefused) {
+  GltfBuilder b;
+  const int pos = b.addVec3(kTriangle);
+  std::string json = b.json(oneMeshScene(primitive(pos)));
+  json.replace(json.find("\"2.0\""), 5, "\"1.0\"");
+  expectRefused(loadGltf(write("v1.gltf", json)), "v1.gltf", "asset.version");
+}
+
+TEST(ResourceBudget, FrameFootprintCountsGBufferBytesPerPixel) {
+  FrameSize size;
+  size.width = 100;
+  size.height = 10;
+  const FrameFootprint f = estimateFrame(size);
+  EXPECT_GE(f.pixels, 1000u * GBuffer::kBytesPerPixel);
+  EXPECT_TRUE(checkFrameBudget(size, f.total(), "x").ok());
+  const Status over = checkFrameBudget(size, f.total() - 1, "scene.gltf");
+  ASSERT_FALSE(over.ok());
+  EXPECT_EQ(over.error().kind, ErrorKind::Resource);
+  EXPECT_NE(over.error().message.find("scene.gltf"), std::string::npos);
+  EXPECT_NE(over.error().message.find("memory budget"), std::string::npos);
+}
+
+TEST(ResourceBudget, TrianglesAndLightsCountAndNothingOverflows) {
+  FrameSize size;
+  size.width = size.height = 1;
+  size.triangles = uint64_t{1} << 62;
+  size.lights = uint64_t{1} << 62;
+  EXPECT_FALSE(checkFrameBudget(size, uint64_t{1} << 40, "x").ok());
+  FrameSize lights;
+  lights.width = lights.height = 1;
+  lights.lights = 1000000;
+  EXPECT_FALSE(checkFrameBudget(lights, uint64_t{16} << 20, "x").ok());
+  EXPECT_GT(defaultMemoryBudget(), 0u);
 }
 
 }  // namespace
