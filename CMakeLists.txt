@@ -8,6 +8,13 @@ option(TESSERA_BUILD_APP "Build the tessera command-line tool" ${TESSERA_TOP_LEV
 option(TESSERA_BUILD_TESTS "Build the unit tests" ${TESSERA_TOP_LEVEL})
 option(TESSERA_BUILD_BENCH "Build the Google Benchmark programs" ${TESSERA_TOP_LEVEL})
 option(TESSERA_INSTALL "Generate the install target" ${TESSERA_TOP_LEVEL})
+# Robustness builds (.ci/run uses them in their own build folders):
+#   TESSERA_SANITIZE  -fsanitize= list for every Tessera target and what
+#                     links it in the tree, e.g. address,undefined or thread
+#   TESSERA_FUZZ      the libFuzzer targets in tests/fuzz (clang only); adds
+#                     coverage instrumentation to the library
+set(TESSERA_SANITIZE "" CACHE STRING "Sanitizers for every target, e.g. address,undefined or thread")
+option(TESSERA_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(TESSERA_SIMD "Build the AVX2 and AVX-512 kernels (chosen at run time; the scalar kernel is always built)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -34,8 +41,23 @@ set_target_properties(tessera PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT
 target_include_directories(tessera PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tessera>)
+# Sanitizer and fuzzer flags travel as an INTERFACE target too, PUBLIC in the
+# build tree only, so tests, the CLI and the fuzzers are built alike.
+add_library(tessera_sanitize INTERFACE)
+if(TESSERA_SANITIZE)
+  target_compile_options(tessera_sanitize INTERFACE -fsanitize=${TESSERA_SANITIZE}
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(tessera_sanitize INTERFACE -fsanitize=${TESSERA_SANITIZE})
+endif()
+if(TESSERA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TESSERA_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  target_compile_options(tessera_sanitize INTERFACE -fsanitize=fuzzer-no-link)
+endif()
+
 target_link_libraries(tessera
-  PUBLIC glm::glm TBB::tbb
+  PUBLIC glm::glm TBB::tbb $<BUILD_INTERFACE:tessera_sanitize>
   PRIVATE OpenEXR::OpenEXR TinyGLTF::TinyGLTF PNG::PNG Threads::Threads
           nlohmann_json::nlohmann_json
           $<BUILD_INTERFACE:tessera_warnings>)
@@ -58,6 +80,10 @@ endif()
 if(TESSERA_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)
+endif()
+
+if(TESSERA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(TESSERA_INSTALL)

@@ -1,0 +1,19 @@
+# libFuzzer targets (clang only): configure with -DTESSERA_FUZZ=ON and
+# -DTESSERA_SANITIZE=address,undefined; .ci/fuzz runs them.
+#
+# tinygltf's parser is compiled into the loader targets here, instrumented,
+# from the header's own implementation, so libFuzzer sees its coverage and
+# ASan its memory accesses; the definitions in the executable take
+# precedence over libtinygltf.so's.
+add_library(tessera_fuzz_tinygltf OBJECT tinygltf_impl.cpp)
+target_link_libraries(tessera_fuzz_tinygltf PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json
+                      tessera_sanitize)
+
+foreach(target fuzz_load_gltf fuzz_load_glb fuzz_render)
+  add_executable(${target} ${target}.cpp)
+  target_link_libraries(${target} PRIVATE tessera::tessera tessera_warnings)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_sources(fuzz_load_gltf PRIVATE $<TARGET_OBJECTS:tessera_fuzz_tinygltf>)
+target_sources(fuzz_load_glb PRIVATE $<TARGET_OBJECTS:tessera_fuzz_tinygltf>)
