@@ -10,13 +10,19 @@
 //
 // Counters: triangles/s (triangles in), pixels/s (image pixels), fragments/s
 // (samples inside a triangle, before the depth test), and each stage's time
-// per frame in ms. single_thread is the fraction of the pass's wall time
-// during which only one of the two threads had work (gbuffer/gbuffer_pass.h).
+// per frame in ms. single_thread bounds the fraction of the pass's wall time
+// during which only one of the two threads had work (gbuffer/pass_clock.h);
+// cpu_ms is the pass's thread CPU time summed over both threads, which stays
+// meaningful when other processes share the cores (wall time does not).
+// Variants: FreshGBuffer allocates (and first touches) the 182 MB G-buffer
+// every frame, as a one-frame CLI run does; Reference uses the per-pixel
+// reference walk instead of the SIMD kernel.
 //
 //   build/bench/tessera_bench_gbuffer --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include <benchmark/benchmark.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -136,12 +142,20 @@ Scene largeOverdraw() {
   return s;
 }
 
-void runGBuffer(benchmark::State& state, const Scene& scene, bool fresh_gbuffer) {
+void runGBuffer(benchmark::State& state, const Scene& scene, bool fresh_gbuffer,
+                raster::RasterIsa isa = raster::bestRasterIsa()) {
   tbb::task_arena arena(kThreads);
   const FrameCamera camera = makeFrameCamera(*scene.camera, kWidth, kHeight);
+  RasterSettings settings;
+  settings.isa = isa;
   GBuffer gbuffer;
   GBufferPassStats last;
-  double vertex_ms = 0, alloc_ms = 0, bin_ms = 0, raster_ms = 0, single = 0;
+  arena.execute([&] {  // warm-up: the G-buffer exists before the first timed frame
+    Expected<FrameGeometry> geometry = buildFrameGeometry(scene, camera);
+    renderGBuffer(*geometry, camera, settings, gbuffer);
+  });
+  double vertex_ms = 0, alloc_ms = 0, bin_ms = 0, raster_ms = 0, single = 0, cpu_ms = 0;
+  double walk_ms = 0, resolve_ms = 0;
   for (auto _ : state) {
     if (fresh_gbuffer) gbuffer = GBuffer{};  // a new frame's G-buffer, first touched again
     arena.execute([&] {
@@ -149,12 +163,15 @@ void runGBuffer(benchmark::State& state, const Scene& scene, bool fresh_gbuffer)
       Expected<FrameGeometry> geometry = buildFrameGeometry(scene, camera);
       vertex_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                        .count();
-      last = renderGBuffer(*geometry, camera, RasterSettings{}, gbuffer);
+      last = renderGBuffer(*geometry, camera, settings, gbuffer);
     });
     alloc_ms += last.allocate_ms;
     bin_ms += last.bin_ms;
     raster_ms += last.raster_ms;
     single += last.singleThreadFraction(kThreads);
+    cpu_ms += last.cpu_ms;
+    walk_ms += last.walk_cpu_ms;
+    resolve_ms += last.resolve_cpu_ms;
   }
   const double n = double(state.iterations());
   state.counters["triangles/s"] = benchmark::Counter(double(last.bins.triangles_in),
@@ -168,6 +185,10 @@ void runGBuffer(benchmark::State& state, const Scene& scene, bool fresh_gbuffer)
   state.counters["bin_ms"] = bin_ms / n;
   state.counters["raster_ms"] = raster_ms / n;
   state.counters["single_thread"] = single / n;
+  state.counters["cpu_ms"] = cpu_ms / n;
+  state.counters["walk_cpu_ms"] = walk_ms / n;
+  state.counters["resolve_cpu_ms"] = resolve_ms / n;
+  state.SetLabel(std::string(raster::rasterIsaName(isa)));
 }
 
 void BM_GBuffer_TinyTriangles1M(benchmark::State& state) {
@@ -182,6 +203,10 @@ void BM_GBuffer_SphereField250kFreshGBuffer(benchmark::State& state) {
   static const Scene scene = sphereField(20, 56);
   runGBuffer(state, scene, true);
 }
+void BM_GBuffer_SphereField250kReference(benchmark::State& state) {
+  static const Scene scene = sphereField(20, 56);
+  runGBuffer(state, scene, false, raster::RasterIsa::Reference);
+}
 void BM_GBuffer_LargeOverdraw1k(benchmark::State& state) {
   static const Scene scene = largeOverdraw();
   runGBuffer(state, scene, false);
@@ -190,6 +215,7 @@ void BM_GBuffer_LargeOverdraw1k(benchmark::State& state) {
 BENCHMARK(BM_GBuffer_TinyTriangles1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_SphereField250k)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_SphereField250kFreshGBuffer)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GBuffer_SphereField250kReference)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_LargeOverdraw1k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -35,8 +35,13 @@ bool isFiniteClip(const Vec4& v) {
 void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& planes,
               size_t first, size_t last, ChunkBins& bins, BinStats& stats,
               std::vector<uint32_t>& entry_tiles) {
+  // Most triangles are one setup in one or two tiles: reserving that much
+  // spares the regrowth copies (and their fresh pages) of push_back.
   entry_tiles.clear();
+  entry_tiles.reserve(2 * (last - first));
   std::vector<uint32_t> entry_setups;
+  entry_setups.reserve(2 * (last - first));
+  bins.setups.reserve(last - first);
   for (size_t prim = first; prim < last; ++prim) {
     ++stats.triangles_in;
     const uint32_t* idx = &g.vertices[3 * prim];

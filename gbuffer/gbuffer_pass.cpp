@@ -49,10 +49,16 @@ GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera&
 
   t0 = Clock::now();
   std::atomic<uint64_t> fragments{0};
+  raster::PassClock walk_clock, resolve_clock;
   // One task per tile (grain 1): tiles are uneven, so let oneTBB balance them.
   tbb::parallel_for(0, grid.tileCount(), [&](int tile) {
     raster::BusyScope busy(&clock);
-    fragments.fetch_add(raster::rasterTile(frame, tile, gbuffer, settings.isa), std::memory_order_relaxed);
+    {
+      raster::BusyScope walk(&walk_clock);
+      fragments.fetch_add(raster::rasterTile(frame, tile, gbuffer, settings.isa),
+                          std::memory_order_relaxed);
+    }
+    raster::BusyScope resolve(&resolve_clock);
     raster::resolveTile(geometry, camera, raster::tileRect(grid, tile), gbuffer);
   });
   {
@@ -63,6 +69,9 @@ GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera&
   stats.fragments = fragments.load();
   stats.total_ms = msSince(start);
   stats.busy_ms = double(clock.busy_ns.load()) * 1e-6;
+  stats.cpu_ms = double(clock.cpu_ns.load()) * 1e-6;
+  stats.walk_cpu_ms = double(walk_clock.cpu_ns.load()) * 1e-6;
+  stats.resolve_cpu_ms = double(resolve_clock.cpu_ns.load()) * 1e-6;
   return stats;
 }
 

@@ -28,6 +28,9 @@ struct GBufferPassStats {
   double raster_ms = 0.0;  // rasterize + resolve
   double total_ms = 0.0;   // the whole pass, wall time
   double busy_ms = 0.0;    // summed over threads (gbuffer/pass_clock.h)
+  double cpu_ms = 0.0;     // thread CPU time of the same work
+  double walk_cpu_ms = 0.0;     // of which the tile walks (clear + raster)
+  double resolve_cpu_ms = 0.0;  // and the attribute resolve
 
   // Upper bound on the fraction of total_ms during which only one thread
   // worked, for a pass run on `threads` threads.

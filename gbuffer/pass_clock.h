@@ -5,7 +5,11 @@
 // exactly one thread busy is at most (T W - busy) / (T - 1): each moment with
 // k >= 2 busy threads adds k to busy but at most T, so this bound counts
 // scheduling gaps and tail imbalance as single-threaded too (conservative).
+// cpu_ns sums the same scopes' thread CPU time: the work itself, which, unlike
+// wall time, does not grow when other processes share the cores.
 #pragma once
+
+#include <time.h>
 
 #include <atomic>
 #include <chrono>
@@ -15,19 +19,28 @@ namespace tessera::raster {
 
 struct PassClock {
   std::atomic<int64_t> busy_ns{0};
+  std::atomic<int64_t> cpu_ns{0};
 };
+
+inline int64_t threadCpuNs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return int64_t(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
 
 // Adds the scope's duration to clock (when not null).
 class BusyScope {
  public:
   explicit BusyScope(PassClock* clock)
-      : clock_(clock), t0_(clock ? std::chrono::steady_clock::now()
-                                 : std::chrono::steady_clock::time_point{}) {}
+      : clock_(clock),
+        t0_(clock ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{}),
+        cpu0_(clock ? threadCpuNs() : 0) {}
   ~BusyScope() {
     if (!clock_) return;
     const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                         std::chrono::steady_clock::now() - t0_).count();
     clock_->busy_ns.fetch_add(int64_t(ns), std::memory_order_relaxed);
+    clock_->cpu_ns.fetch_add(threadCpuNs() - cpu0_, std::memory_order_relaxed);
   }
   BusyScope(const BusyScope&) = delete;
   BusyScope& operator=(const BusyScope&) = delete;
@@ -35,6 +48,7 @@ class BusyScope {
  private:
   PassClock* clock_;
   std::chrono::steady_clock::time_point t0_;
+  int64_t cpu0_;
 };
 
 }  // namespace tessera::raster

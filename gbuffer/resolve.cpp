@@ -2,6 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 namespace tessera::raster {
 
@@ -116,78 +122,156 @@ bool clampBarycentrics(double b1, double b2, DVec3& bary) {
 
 constexpr size_t kPrimitiveCacheSize = 64;  // a tile row's worth of tiny triangles
 
+
+// One row segment of every plane, resolved here in cache, then streamed to
+// the G-buffer with non-temporal stores: the 88 bytes per pixel are written
+// once without first being read for ownership, which halves the memory
+// traffic of the pass's largest stream.
+constexpr int kSegment = 64;
+constexpr int kPlaneCount = 23;  // view depth, position, normal, ka, kd, ks, ke, shininess, gouraud
+struct alignas(64) Stage {
+  float v[kPlaneCount][kSegment];
+};
+
+void streamRow(float* dst, const float* src, int n) {
+#if defined(__SSE2__)
+  int i = 0;
+  for (; i < n && (reinterpret_cast<uintptr_t>(dst + i) & 15) != 0; ++i) dst[i] = src[i];
+  for (; i + 4 <= n; i += 4) _mm_stream_ps(dst + i, _mm_loadu_ps(src + i));
+  for (; i < n; ++i) dst[i] = src[i];
+#else
+  std::memcpy(dst, src, size_t(n) * sizeof(float));
+#endif
+}
+
+// The G-buffer's planes as raw pointers: stores through them cannot alias the
+// GBuffer object, so the compiler need not reload every plane's address after
+// every store (it had to through Plane::operator[]).
+struct PlanePointers {
+  float *view_depth, *px, *py, *pz, *nx, *ny, *nz;
+  float *ka[3], *kd[3], *ks[3], *ke[3];
+  float *shininess;
+  float *gouraud[3];  // null without Gouraud
+  explicit PlanePointers(GBuffer& gb)
+      : view_depth(gb.view_depth.data()), px(gb.position.x.data()), py(gb.position.y.data()),
+        pz(gb.position.z.data()), nx(gb.normal.x.data()), ny(gb.normal.y.data()),
+        nz(gb.normal.z.data()),
+        ka{gb.ka.x.data(), gb.ka.y.data(), gb.ka.z.data()},
+        kd{gb.kd.x.data(), gb.kd.y.data(), gb.kd.z.data()},
+        ks{gb.ks.x.data(), gb.ks.y.data(), gb.ks.z.data()},
+        ke{gb.ke.x.data(), gb.ke.y.data(), gb.ke.z.data()},
+        shininess(gb.shininess.data()),
+        gouraud{gb.gouraud.x.data(), gb.gouraud.y.data(), gb.gouraud.z.data()} {}
+  explicit PlanePointers(Stage& s)
+      : view_depth(s.v[0]), px(s.v[1]), py(s.v[2]), pz(s.v[3]), nx(s.v[4]), ny(s.v[5]),
+        nz(s.v[6]), ka{s.v[7], s.v[8], s.v[9]}, kd{s.v[10], s.v[11], s.v[12]},
+        ks{s.v[13], s.v[14], s.v[15]}, ke{s.v[16], s.v[17], s.v[18]}, shininess(s.v[19]),
+        gouraud{s.v[20], s.v[21], s.v[22]} {}
+  float* plane(int i) const {  // in Stage order
+    float* const all[kPlaneCount] = {view_depth, px, py, pz, nx, ny, nz, ka[0], ka[1], ka[2],
+                                     kd[0], kd[1], kd[2], ks[0], ks[1], ks[2], ke[0], ke[1],
+                                     ke[2], shininess, gouraud[0], gouraud[1], gouraud[2]};
+    return all[i];
+  }
+};
+
+inline void put3(float* const planes[3], size_t p, const Vec3& v) {
+  planes[0][p] = v.x;
+  planes[1][p] = v.y;
+  planes[2][p] = v.z;
+}
+
 }  // namespace
 
 void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRect& rect,
                  GBuffer& gb) {
   const bool gouraud = !gb.gouraud.x.empty();
   const bool perspective = camera.camera.projection == ProjectionType::Perspective;
+  const PlanePointers planes(gb);
+  Stage stage;
+  const PlanePointers out(stage);
+  const int plane_count = gouraud ? kPlaneCount : kPlaneCount - 3;
+  const uint32_t* const visibility = gb.visibility.data();
   PrimitiveResolve cache[kPrimitiveCacheSize];
   const DVec3 eye(camera.eye), f(camera.forward), r(camera.right), u(camera.up);
+  const Vec3 zero(0.0f);
   for (int y = rect.y0; y < rect.y1; ++y) {
     // primaryRay's screen-to-view mapping, split into its row and column parts.
     const double ndc_y = 1.0 - 2.0 * (y + 0.5) / camera.height;
     const double b = ndc_y * camera.half_height;
     const DVec3 row_dir = f + b * u;        // perspective: d = row_dir + a r
     const DVec3 row_origin = eye + b * u;   // orthographic: o = row_origin + a r
-    for (int x = rect.x0; x < rect.x1; ++x) {
-      const size_t p = gb.index(x, y);
-      const uint32_t vis = gb.visibility[p];
-      if (!isCovered(vis)) {  // the empty values, as GBuffer::allocate leaves them
-        gb.view_depth[p] = kInfinity;
-        gb.position.set(p, Vec3(0.0f));
-        gb.normal.set(p, Vec3(0.0f));
-        gb.ka.set(p, Vec3(0.0f));
-        gb.kd.set(p, Vec3(0.0f));
-        gb.ks.set(p, Vec3(0.0f));
-        gb.ke.set(p, Vec3(0.0f));
-        gb.shininess[p] = 0.0f;
-        if (gouraud) gb.gouraud.set(p, Vec3(0.0f));
-        continue;
-      }
-      PrimitiveResolve& pr = cache[primitiveOf(vis) % kPrimitiveCacheSize];
-      if (pr.visibility != vis) preparePrimitive(g, camera, perspective, gouraud, vis, pr);
-
-      const double ndc_x = 2.0 * (x + 0.5) / camera.width - 1.0;
-      const double a = ndc_x * camera.half_width;
-      DVec3 bary(1.0 / 3.0);
-      if (perspective) {
-        const DVec3 d = row_dir + a * r;
-        const double det = glm::dot(d, pr.det_v);
-        if (det != 0.0 && std::isfinite(det)) {
-          const double inv = 1.0 / det;
-          clampBarycentrics(glm::dot(d, pr.b1_v) * inv, glm::dot(d, pr.b2_v) * inv, bary);
+    for (int x0 = rect.x0; x0 < rect.x1; x0 += kSegment) {
+      const int x1 = std::min(rect.x1, x0 + kSegment);
+      for (int x = x0; x < x1; ++x) {
+        const uint32_t vis = visibility[gb.index(x, y)];
+        const size_t p = size_t(x - x0);  // in the stage
+        if (!isCovered(vis)) {  // the empty values, as GBuffer::allocate leaves them
+          out.view_depth[p] = kInfinity;
+          out.px[p] = out.py[p] = out.pz[p] = 0.0f;
+          out.nx[p] = out.ny[p] = out.nz[p] = 0.0f;
+          put3(out.ka, p, zero);
+          put3(out.kd, p, zero);
+          put3(out.ks, p, zero);
+          put3(out.ke, p, zero);
+          out.shininess[p] = 0.0f;
+          if (gouraud) put3(out.gouraud, p, zero);
+          continue;
         }
-      } else if (pr.solvable) {
-        const DVec3 tv = row_origin + a * r - pr.p0;
-        clampBarycentrics(glm::dot(tv, pr.b1_v) * pr.inv_det, glm::dot(tv, pr.b2_v) * pr.inv_det,
-                          bary);
-      }
+        PrimitiveResolve& pr = cache[primitiveOf(vis) % kPrimitiveCacheSize];
+        if (pr.visibility != vis) preparePrimitive(g, camera, perspective, gouraud, vis, pr);
 
-      const Vec3 pos = Vec3(bary.x * pr.p0 + bary.y * pr.p1 + bary.z * pr.p2);
-      Vec3 n = float(bary.x) * pr.n0 + float(bary.y) * pr.n1 + float(bary.z) * pr.n2;
-      const float len = glm::length(n);
-      if (len > 0.0f && std::isfinite(len)) {
-        n /= len;
-      } else {  // opposite vertex normals cancel: fall back to the face normal
-        n = pr.face_normal;
-      }
-      if (isBackFace(vis)) n = -n;  // two-sided lighting: face the viewer
+        const double ndc_x = 2.0 * (x + 0.5) / camera.width - 1.0;
+        const double a = ndc_x * camera.half_width;
+        DVec3 bary(1.0 / 3.0);
+        if (perspective) {
+          const DVec3 d = row_dir + a * r;
+          const double det = glm::dot(d, pr.det_v);
+          if (det != 0.0 && std::isfinite(det)) {
+            const double inv = 1.0 / det;
+            clampBarycentrics(glm::dot(d, pr.b1_v) * inv, glm::dot(d, pr.b2_v) * inv, bary);
+          }
+        } else if (pr.solvable) {
+          const DVec3 tv = row_origin + a * r - pr.p0;
+          clampBarycentrics(glm::dot(tv, pr.b1_v) * pr.inv_det, glm::dot(tv, pr.b2_v) * pr.inv_det,
+                            bary);
+        }
 
-      gb.position.set(p, pos);
-      gb.normal.set(p, n);
-      gb.view_depth[p] = camera.viewDepth(pos);
-      const Material& m = *pr.material;
-      gb.ka.set(p, m.ambient);
-      gb.kd.set(p, m.diffuse);
-      gb.ks.set(p, m.specular);
-      gb.ke.set(p, m.emission);
-      gb.shininess[p] = m.shininess;
-      if (gouraud) {
-        gb.gouraud.set(p, float(bary.x) * pr.c0 + float(bary.y) * pr.c1 + float(bary.z) * pr.c2);
+        const Vec3 pos = Vec3(bary.x * pr.p0 + bary.y * pr.p1 + bary.z * pr.p2);
+        Vec3 n = float(bary.x) * pr.n0 + float(bary.y) * pr.n1 + float(bary.z) * pr.n2;
+        const float len = glm::length(n);
+        if (len > 0.0f && std::isfinite(len)) {
+          n /= len;
+        } else {  // opposite vertex normals cancel: fall back to the face normal
+          n = pr.face_normal;
+        }
+        if (isBackFace(vis)) n = -n;  // two-sided lighting: face the viewer
+
+        out.px[p] = pos.x;
+        out.py[p] = pos.y;
+        out.pz[p] = pos.z;
+        out.nx[p] = n.x;
+        out.ny[p] = n.y;
+        out.nz[p] = n.z;
+        out.view_depth[p] = camera.viewDepth(pos);
+        const Material& m = *pr.material;
+        put3(out.ka, p, m.ambient);
+        put3(out.kd, p, m.diffuse);
+        put3(out.ks, p, m.specular);
+        put3(out.ke, p, m.emission);
+        out.shininess[p] = m.shininess;
+        if (gouraud) {
+          put3(out.gouraud, p,
+               float(bary.x) * pr.c0 + float(bary.y) * pr.c1 + float(bary.z) * pr.c2);
+        }
       }
+      const size_t row = gb.index(x0, y);
+      for (int i = 0; i < plane_count; ++i) streamRow(planes.plane(i) + row, stage.v[i], x1 - x0);
     }
   }
+#if defined(__SSE2__)
+  _mm_sfence();  // the streamed stores are visible before the task completes
+#endif
 }
 
 }  // namespace tessera::raster
