@@ -14,6 +14,7 @@ add_executable(tessera_tests
   test_raster_kernels.cpp
   test_render_closed_form.cpp
   test_shade_tile.cpp
+  test_shading_variants.cpp
 )
 target_link_libraries(tessera_tests PRIVATE tessera::tessera GTest::gtest GTest::gtest_main
                       OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json tessera_warnings)
