@@ -10,6 +10,7 @@ add_executable(tessera_tests
   test_light_count_output.cpp
   test_light_culling.cpp
   test_light_terms.cpp
+  test_raster_conformance.cpp
   test_raster_coverage.cpp
   test_raster_kernels.cpp
   test_render_closed_form.cpp
