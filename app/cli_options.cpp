@@ -66,8 +66,9 @@ output:
   -o, --output OUT.exr     linear float OpenEXR: R,G,B,A plus the AOVs asked for
   --png OUT.png            sRGB 8-bit display image of the beauty
   --exposure E             PNG = beauty * 2^E before sRGB encoding (default 0)
-  --aov LIST               comma list of z,normal,position,albedo (EXR channels
-                           Z, N.X/N.Y/N.Z, P.X/P.Y/P.Z, albedo.R/G/B)
+  --aov LIST               comma list of z,normal,position,albedo,lightcount (EXR
+                           channels Z, N.X/N.Y/N.Z, P.X/P.Y/P.Z, albedo.R/G/B,
+                           lightcount.Y)
   --stats STATS.json       counts and stage timings as JSON
   --quiet                  no progress on stderr
 
@@ -87,6 +88,19 @@ shading (see SHADING.md):
                            attenuated like fixed-function OpenGL (gl)
   --toon-bands N           toon diffuse levels (default 4)
   --outline-width N        toon outline width in pixels, 0 for none (default 1)
+  --outline-depth T        outline where view depth jumps by more than T (relative,
+                           default 0.05)
+  --outline-normal C       outline where neighbouring normals' dot product < C
+                           (default 0.5)
+
+lighting (see README "Choosing a culling mode"):
+  --culling none|tiles|clusters
+                           per-tile light lists: none evaluates every light at
+                           every pixel; tiles (default) keeps the lights whose
+                           bound meets the tile's depth range; clusters also
+                           skips lights between the tile's surfaces
+  --lighting-tile S        lighting tile side, 4..32 pixels (default 16)
+  --heatmap FILE.png       colour-mapped picture of the lights evaluated per pixel
 
 scene:
   --scene N                render scene N of the file (default: its default scene)
@@ -150,7 +164,8 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
           "-o", "--output", "--png", "--width", "--height", "--threads", "--tile",
           "--shading", "--specular", "--blinn-scale", "--ambient", "--aov", "--exposure",
           "--stats", "--toon-bands", "--outline-width", "--scene", "--allow-path",
-          "--memory-budget"};
+          "--memory-budget", "--culling", "--lighting-tile", "--heatmap", "--outline-depth",
+          "--outline-normal"};
       bool known = false;
       for (const std::string& k : kValued) known = known || k == a;
       if (!known) return usage("unknown option '" + a + "'; try 'tessera render --help'");
@@ -163,6 +178,21 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
         o.png = v;
       } else if (a == "--stats") {
         o.stats = v;
+      } else if (a == "--heatmap") {
+        o.heatmap = v;
+      } else if (a == "--culling") {
+        std::optional<CullingMode> mode = parseCulling(v);
+        if (!mode) return usage("unknown culling mode '" + v + "' (expected none, tiles or clusters)");
+        s.culling = *mode;
+      } else if (a == "--lighting-tile") {
+        Expected<int> n = parseInt(a, v);
+        if (!n) return n.error();
+        s.lighting_tile = *n;
+      } else if (a == "--outline-depth" || a == "--outline-normal") {
+        Expected<float> f = parseFloat(a, v);
+        if (!f) return f.error();
+        if (a == "--outline-depth") s.shading.toon.depth_threshold = *f;
+        if (a == "--outline-normal") s.shading.toon.normal_threshold = *f;
       } else if (a == "--allow-path") {
         std::error_code ec;
         if (v.empty() || !std::filesystem::is_directory(v, ec))
@@ -231,7 +261,8 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
         for (const std::string& name : splitCommas(v)) {
           std::optional<Aov> aov = parseAov(name);
           if (!aov)
-            return usage("unknown AOV '" + name + "' (expected z, normal, position or albedo)");
+            return usage("unknown AOV '" + name +
+                         "' (expected z, normal, position, albedo or lightcount)");
           o.aovs.push_back(*aov);
         }
       }
@@ -244,6 +275,10 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
   if (!have_output) return usage("render needs an output file: -o OUT.exr");
   if (o.exr.extension() != ".exr")
     return usage(o.exr.string() + ": the output file must end in .exr");
+  if (o.heatmap && o.heatmap->extension() != ".png")
+    return usage(o.heatmap->string() + ": the --heatmap file must end in .png");
+  for (Aov aov : o.aovs) s.light_count = s.light_count || aov == Aov::LightCount;
+  if (o.heatmap) s.light_count = true;
   if (o.png && o.png->extension() != ".png")
     return usage(o.png->string() + ": the --png file must end in .png");
   return parsed;

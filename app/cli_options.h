@@ -19,6 +19,7 @@ struct RenderOptions {
   std::filesystem::path exr;
   std::optional<std::filesystem::path> png;
   std::optional<std::filesystem::path> stats;
+  std::optional<std::filesystem::path> heatmap;  // light-count heat map PNG
   RenderSettings settings;
   std::vector<Aov> aovs;
   float exposure = 0.0f;

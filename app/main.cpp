@@ -44,6 +44,7 @@ std::vector<std::filesystem::path> outputPaths(const tessera::cli::RenderOptions
     if (options.png) paths.push_back(several ? variantPath(*options.png, name) : *options.png);
   }
   if (options.stats) paths.push_back(*options.stats);
+  if (options.heatmap) paths.push_back(*options.heatmap);
   return paths;
 }
 
@@ -92,12 +93,17 @@ int runRender(const tessera::cli::RenderOptions& options) {
   for (const VariantImage& vi : frame->images) {
     const std::string_view name = variantName(vi.variant);
     const auto exr = several ? cli::variantPath(options.exr, name) : options.exr;
-    if (Status s = writeFrameExr(exr, vi.image, frame->gbuffer, options.aovs); !s)
+    if (Status s = writeFrameExr(exr, vi.image, frame->gbuffer, options.aovs, &frame->light_count);
+        !s)
       return fail(s.error());
     if (options.png) {
       const auto png = several ? cli::variantPath(*options.png, name) : *options.png;
       if (Status s = writeFramePng(png, vi.image, options.exposure); !s) return fail(s.error());
     }
+  }
+  if (options.heatmap) {
+    if (Status s = writeHeatmapPng(*options.heatmap, frame->gbuffer, frame->light_count); !s)
+      return fail(s.error());
   }
   timings.write = msSince(t0);
   timings.total = msSince(t_total);

@@ -163,4 +163,26 @@ TEST_F(Cli, SeveralVariantsWriteOneFileEach) {
   EXPECT_TRUE(r.err.empty()) << "--quiet printed: " << r.err;
 }
 
+TEST_F(Cli, CullingModesLightCountAovAndHeatmap) {
+  for (const char* mode : {"none", "tiles", "clusters"}) {
+    SCOPED_TRACE(mode);
+    const std::string exr = path(std::string("c.") + mode + ".exr");
+    CliRun r = run(std::string("render ") + kRoom + " --quiet --width 64 --height 36 --culling " +
+                   mode + " --lighting-tile 8 --aov lightcount -o " + exr + " --heatmap " +
+                   path(std::string("h.") + mode + ".png") + " --stats " + path("s.json"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(exr));
+    EXPECT_GT(fs::file_size(path(std::string("h.") + mode + ".png")), 0u);
+    const nlohmann::json j = nlohmann::json::parse(slurp(path("s.json")));
+    EXPECT_GT(j["lights_per_pixel"].get<double>(), 0.0);
+    EXPECT_LE(j["lights_per_pixel"].get<double>(), 4.0);  // the room has four lights
+  }
+  CliRun bad = run(std::string("render ") + kRoom + " --culling sometimes -o " + path("x.exr"));
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("culling"), std::string::npos);
+  CliRun tile = run(std::string("render ") + kRoom + " --lighting-tile 64 -o " + path("x.exr"));
+  EXPECT_EQ(tile.code, 2);
+  EXPECT_FALSE(fs::exists(path("x.exr")));
+}
+
 }  // namespace
