@@ -1,17 +1,29 @@
 // 16 independent FMA chains in __m512 (compiled with avx512 flags only here).
+// The accumulators are 16 named variables, not an array: GCC kept an array
+// in memory, which made the loop store-forwarding bound at a third of peak.
 #include <immintrin.h>
 
 namespace tessera::bench {
 
 float fmaChainsAvx512(long iterations) {
-  __m512 acc[16];
-  for (int k = 0; k < 16; ++k) acc[k] = _mm512_set1_ps(float(k));
   const __m512 a = _mm512_set1_ps(0.999999f), b = _mm512_set1_ps(1e-7f);
+#define TESSERA_ACC(k) __m512 acc##k = _mm512_set1_ps(float(k));
+  TESSERA_ACC(0) TESSERA_ACC(1) TESSERA_ACC(2) TESSERA_ACC(3) TESSERA_ACC(4) TESSERA_ACC(5)
+  TESSERA_ACC(6) TESSERA_ACC(7) TESSERA_ACC(8) TESSERA_ACC(9) TESSERA_ACC(10) TESSERA_ACC(11)
+  TESSERA_ACC(12) TESSERA_ACC(13) TESSERA_ACC(14) TESSERA_ACC(15)
+#undef TESSERA_ACC
   for (long i = 0; i < iterations; ++i) {
-    for (int k = 0; k < 16; ++k) acc[k] = _mm512_fmadd_ps(acc[k], a, b);
+#define TESSERA_FMA(k) acc##k = _mm512_fmadd_ps(acc##k, a, b);
+    TESSERA_FMA(0) TESSERA_FMA(1) TESSERA_FMA(2) TESSERA_FMA(3) TESSERA_FMA(4) TESSERA_FMA(5)
+    TESSERA_FMA(6) TESSERA_FMA(7) TESSERA_FMA(8) TESSERA_FMA(9) TESSERA_FMA(10) TESSERA_FMA(11)
+    TESSERA_FMA(12) TESSERA_FMA(13) TESSERA_FMA(14) TESSERA_FMA(15)
+#undef TESSERA_FMA
   }
-  __m512 sum = acc[0];
-  for (int k = 1; k < 16; ++k) sum = _mm512_add_ps(sum, acc[k]);
+  const __m512 s0 = _mm512_add_ps(_mm512_add_ps(acc0, acc1), _mm512_add_ps(acc2, acc3));
+  const __m512 s1 = _mm512_add_ps(_mm512_add_ps(acc4, acc5), _mm512_add_ps(acc6, acc7));
+  const __m512 s2 = _mm512_add_ps(_mm512_add_ps(acc8, acc9), _mm512_add_ps(acc10, acc11));
+  const __m512 s3 = _mm512_add_ps(_mm512_add_ps(acc12, acc13), _mm512_add_ps(acc14, acc15));
+  const __m512 sum = _mm512_add_ps(_mm512_add_ps(s0, s1), _mm512_add_ps(s2, s3));
   float out[sizeof(__m512) / 4];
   _mm512_storeu_ps(out, sum);
   return out[0];

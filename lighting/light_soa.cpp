@@ -1,5 +1,6 @@
 #include "lighting/light_soa.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tessera {
@@ -34,6 +35,17 @@ LightSoA makeLightSoA(const LightSet& set) {
     s.la_r.push_back(l.ambient.x);
     s.la_g.push_back(l.ambient.y);
     s.la_b.push_back(l.ambient.z);
+  }
+  s.packed.assign(s.size() * LightSoA::kPackedFloats, 0.0f);
+  for (size_t j = 0; j < s.size(); ++j) {
+    float* p = &s.packed[j * LightSoA::kPackedFloats];
+    const float fields[LightSoA::kFieldCount] = {
+        s.px[j],    s.py[j],         s.pz[j],      s.sx[j],       s.sy[j],
+        s.sz[j],    s.att_a[j],      s.att_b[j],   s.att_c[j],    s.inv_range2[j],
+        s.radius2[j], s.cos_outer[j], s.inv_cone[j], s.exponent[j], s.ld_r[j],
+        s.ld_g[j],  s.ld_b[j],       s.ls_r[j],    s.ls_g[j],     s.ls_b[j],
+        s.la_r[j],  s.la_g[j],       s.la_b[j],    float(s.kind[j]), float(s.hard_edged[j])};
+    std::copy(fields, fields + LightSoA::kFieldCount, p);
   }
   return s;
 }

@@ -24,6 +24,19 @@ struct LightSoA {
   std::vector<float> exponent;
   std::vector<float> ld_r, ld_g, ld_b, ls_r, ls_g, ls_b, la_r, la_g, la_b;
 
+  // The same fields packed per light, kPackedFloats floats each: what the
+  // kernel broadcasts from. One base pointer serves every field, where 25
+  // separate arrays cost the kernel more general registers than it has.
+  enum Field {
+    kPx, kPy, kPz, kSx, kSy, kSz, kAttA, kAttB, kAttC, kInvRange2, kRadius2, kCosOuter,
+    kInvCone, kExponent, kLdR, kLdG, kLdB, kLsR, kLsG, kLsB, kLaR, kLaG, kLaB,
+    kKind,       // LightSoA::Kind as a float
+    kHardEdged,  // 1 or 0
+    kFieldCount
+  };
+  static constexpr int kPackedFloats = 32;  // 128 bytes: two cache lines
+  std::vector<float> packed;
+
   size_t size() const { return kind.size(); }
 };
 

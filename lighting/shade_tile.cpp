@@ -24,7 +24,7 @@ LightSoAView viewOf(const LightSoA& s) {
                       s.radius2.data(),  s.cos_outer.data(),  s.inv_cone.data(),
                       s.exponent.data(), s.ld_r.data(),       s.ld_g.data(),  s.ld_b.data(),
                       s.ls_r.data(),     s.ls_g.data(),       s.ls_b.data(),  s.la_r.data(),
-                      s.la_g.data(),     s.la_b.data()};
+                      s.la_g.data(),     s.la_b.data(),       s.packed.data()};
 }
 
 std::string_view isaName(KernelIsa isa) {

@@ -45,6 +45,7 @@ struct LightSoAView {
   const float *px, *py, *pz, *sx, *sy, *sz, *att_a, *att_b, *att_c, *inv_range2, *radius2;
   const float *cos_outer, *inv_cone, *exponent;
   const float *ld_r, *ld_g, *ld_b, *ls_r, *ls_g, *ls_b, *la_r, *la_g, *la_b;
+  const float* packed;  // LightSoA::packed
 };
 LightSoAView viewOf(const LightSoA& soa);
 

@@ -29,31 +29,39 @@ void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint
   constexpr int U = V::kWidth == 1 ? 4 : 2;
   const F zero = V::set1(0.0f), one = V::set1(1.0f), two = V::set1(2.0f);
   for (int i0 = 0; i0 < in.count; i0 += U * V::kWidth) {
-    F px[U], py[U], pz[U], nx[U], ny[U], nz[U], vx[U], vy[U], vz[U], alpha[U], n_dot_v[U];
     F dr[U], dg[U], db[U], sr[U], sg[U], sb[U], ar[U], ag[U], ab[U];
     for (int u = 0; u < U; ++u) {
-      const int i = i0 + u * V::kWidth;
-      px[u] = V::load(in.px + i), py[u] = V::load(in.py + i), pz[u] = V::load(in.pz + i);
-      nx[u] = V::load(in.nx + i), ny[u] = V::load(in.ny + i), nz[u] = V::load(in.nz + i);
-      vx[u] = V::load(in.vx + i), vy[u] = V::load(in.vy + i), vz[u] = V::load(in.vz + i);
-      alpha[u] = V::load(in.alpha + i);
-      n_dot_v[u] = V::fma(nx[u], vx[u], V::fma(ny[u], vy[u], nz[u] * vz[u]));
       dr[u] = dg[u] = db[u] = sr[u] = sg[u] = sb[u] = ar[u] = ag[u] = ab[u] = zero;
     }
+    const TileShadingInput* pin = &in;
 
     for (size_t k = 0; k < light_count; ++k) {
-      const uint32_t j = lights[k];
+      // The pixels' inputs are re-read from L1 for every light rather than
+      // held in registers: held, U = 2 blocks need more than 32 vector
+      // registers and GCC spilled far more than these loads cost. The empty
+      // asm stops the loads from being hoisted out of the loop.
+      asm("" : "+r"(pin));
+      F px[U], py[U], pz[U], nx[U], ny[U], nz[U], vx[U], vy[U], vz[U], alpha[U], n_dot_v[U];
+      for (int u = 0; u < U; ++u) {
+        const int i = i0 + u * V::kWidth;
+        px[u] = V::load(pin->px + i), py[u] = V::load(pin->py + i), pz[u] = V::load(pin->pz + i);
+        nx[u] = V::load(pin->nx + i), ny[u] = V::load(pin->ny + i), nz[u] = V::load(pin->nz + i);
+        vx[u] = V::load(pin->vx + i), vy[u] = V::load(pin->vy + i), vz[u] = V::load(pin->vz + i);
+        alpha[u] = V::load(pin->alpha + i);
+        n_dot_v[u] = V::fma(nx[u], vx[u], V::fma(ny[u], vy[u], nz[u] * vz[u]));
+      }
+      const float* Lj = L.packed + size_t(lights[k]) * LightSoA::kPackedFloats;
       F lx[U], ly[U], lz[U], weight[U];
-      if (L.kind[j] == LightSoA::kDistant) {
+      if (Lj[LightSoA::kKind] == float(LightSoA::kDistant)) {
         for (int u = 0; u < U; ++u) {
-          lx[u] = V::set1(-L.sx[j]);
-          ly[u] = V::set1(-L.sy[j]);
-          lz[u] = V::set1(-L.sz[j]);
+          lx[u] = V::set1(-Lj[LightSoA::kSx]);
+          ly[u] = V::set1(-Lj[LightSoA::kSy]);
+          lz[u] = V::set1(-Lj[LightSoA::kSz]);
           weight[u] = one;
         }
       } else {
-        const F qx = V::set1(L.px[j]), qy = V::set1(L.py[j]), qz = V::set1(L.pz[j]);
-        const F radius2 = V::set1(L.radius2[j]);
+        const F qx = V::set1(Lj[LightSoA::kPx]), qy = V::set1(Lj[LightSoA::kPy]), qz = V::set1(Lj[LightSoA::kPz]);
+        const F radius2 = V::set1(Lj[LightSoA::kRadius2]);
         F d2[U];
         M reached[U];
         bool any_reached = false;
@@ -66,7 +74,7 @@ void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint
           any_reached = any_reached || V::any(reached[u]);
         }
         if (!any_reached) continue;
-        const F a = V::set1(L.att_a[j]), b = V::set1(L.att_b[j]), c = V::set1(L.att_c[j]);
+        const F a = V::set1(Lj[LightSoA::kAttA]), b = V::set1(Lj[LightSoA::kAttB]), c = V::set1(Lj[LightSoA::kAttC]);
         for (int u = 0; u < U; ++u) {
           const F inv_d = V::rsqrt(d2[u]);
           const F d = d2[u] * inv_d;
@@ -75,28 +83,28 @@ void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint
           lz[u] = lz[u] * inv_d;
           weight[u] = V::rcp(V::fma(V::fma(c, d, b), d, a));
         }
-        if (L.inv_range2[j] > 0.0f) {  // the range window
-          const F inv_r2 = V::set1(L.inv_range2[j]);
+        if (Lj[LightSoA::kInvRange2] > 0.0f) {  // the range window
+          const F inv_r2 = V::set1(Lj[LightSoA::kInvRange2]);
           for (int u = 0; u < U; ++u) {
             const F q2 = d2[u] * inv_r2;
             const F w = V::max(one - q2 * q2, zero);
             weight[u] = weight[u] * w * w;
           }
         }
-        if (L.kind[j] == LightSoA::kSpot) {
-          const F sx = V::set1(L.sx[j]), sy = V::set1(L.sy[j]), sz = V::set1(L.sz[j]);
-          const F cos_o = V::set1(L.cos_outer[j]), inv_cone = V::set1(L.inv_cone[j]);
+        if (Lj[LightSoA::kKind] == float(LightSoA::kSpot)) {
+          const F sx = V::set1(Lj[LightSoA::kSx]), sy = V::set1(Lj[LightSoA::kSy]), sz = V::set1(Lj[LightSoA::kSz]);
+          const F cos_o = V::set1(Lj[LightSoA::kCosOuter]), inv_cone = V::set1(Lj[LightSoA::kInvCone]);
           for (int u = 0; u < U; ++u) {
             const F cos_t = -V::fma(lx[u], sx, V::fma(ly[u], sy, lz[u] * sz));
             F cone;
-            if (L.hard_edged[j]) {
+            if (Lj[LightSoA::kHardEdged] != 0.0f) {
               cone = V::select(V::lt(cos_t, cos_o), zero, one);
             } else {
               const F t = V::min(V::max((cos_t - cos_o) * inv_cone, zero), one);
               cone = t * t;
             }
-            if (L.exponent[j] != 0.0f) {
-              cone = cone * fastPow<V>(V::max(cos_t, zero), V::set1(L.exponent[j]));
+            if (Lj[LightSoA::kExponent] != 0.0f) {
+              cone = cone * fastPow<V>(V::max(cos_t, zero), V::set1(Lj[LightSoA::kExponent]));
             }
             weight[u] = weight[u] * cone;
           }
@@ -109,16 +117,16 @@ void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint
       for (int u = 0; u < U; ++u) {
         l_dot_n[u] = V::fma(lx[u], nx[u], V::fma(ly[u], ny[u], lz[u] * nz[u]));
         if constexpr (kGlAmbient) {
-          ar[u] = V::fma(weight[u], V::set1(L.la_r[j]), ar[u]);
-          ag[u] = V::fma(weight[u], V::set1(L.la_g[j]), ag[u]);
-          ab[u] = V::fma(weight[u], V::set1(L.la_b[j]), ab[u]);
+          ar[u] = V::fma(weight[u], V::set1(Lj[LightSoA::kLaR]), ar[u]);
+          ag[u] = V::fma(weight[u], V::set1(Lj[LightSoA::kLaG]), ag[u]);
+          ab[u] = V::fma(weight[u], V::set1(Lj[LightSoA::kLaB]), ab[u]);
         }
         lit[u] = V::gt(l_dot_n[u], zero);
         any_lit = any_lit || V::any(lit[u]);
       }
       if (!any_lit) continue;
-      const F ld_r = V::set1(L.ld_r[j]), ld_g = V::set1(L.ld_g[j]), ld_b = V::set1(L.ld_b[j]);
-      const F ls_r = V::set1(L.ls_r[j]), ls_g = V::set1(L.ls_g[j]), ls_b = V::set1(L.ls_b[j]);
+      const F ld_r = V::set1(Lj[LightSoA::kLdR]), ld_g = V::set1(Lj[LightSoA::kLdG]), ld_b = V::set1(Lj[LightSoA::kLdB]);
+      const F ls_r = V::set1(Lj[LightSoA::kLsR]), ls_g = V::set1(Lj[LightSoA::kLsG]), ls_b = V::set1(Lj[LightSoA::kLsB]);
       for (int u = 0; u < U; ++u) {
         const F wd = weight[u] * V::max(l_dot_n[u], zero);
         dr[u] = V::fma(wd, ld_r, dr[u]);
