@@ -10,6 +10,7 @@
 // lights/px (their average). BM_LightingDense gives the kernel's
 // efficiency: its flop rate as a fraction of BM_FmaPeak, counting 107 flops
 // per evaluation (see lighting/shade_tile_kernel.inc).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -20,6 +21,7 @@
 #include "bench/fma_peak.h"
 #include "bench/many_lights_scene.h"
 #include "core/frame_camera.h"
+#include "core/frame_output.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
 #include "lighting/lighting_pass.h"
@@ -150,7 +152,47 @@ void registerAll() {
 }  // namespace
 }  // namespace tessera::bench
 
+namespace tessera::bench {
+namespace {
+
+// --write-heatmaps=DIR: the light-count heat maps of the field with 65,536
+// lights for tiles and clusters, instead of benchmarking.
+int writeHeatmaps(const std::string& dir) {
+  Field& f = field();
+  Scene scene = f.scene;
+  addFieldLights(scene, 65536);
+  const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
+  for (CullingMode mode : {CullingMode::Tiles, CullingMode::Clusters}) {
+    LightingOptions options;
+    options.culling = mode;
+    RgbaImage image;
+    Plane<float> counts;
+    LightingStats stats;
+    arena().execute([&] {
+      stats = shadeGBuffer(f.gbuffer, f.camera, lights, ShadingSettings{}, options, image, &counts);
+    });
+    const std::string name = dir + "/heatmap_65536_" + std::string(cullingName(mode));
+    float top = 0.0f;
+    for (float c : counts) top = std::max(top, c);
+    std::printf("%s.png: %.1f lights per pixel on average, %.0f at most\n", name.c_str(),
+                stats.averageLightsPerPixel(), top);
+    if (Status s = writeHeatmapPng(name + ".png", f.gbuffer, counts); !s) {
+      std::fprintf(stderr, "%s\n", s.error().message.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace tessera::bench
+
 int main(int argc, char** argv) {
+  const std::string heatmaps = "--write-heatmaps=";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind(heatmaps, 0) == 0) return tessera::bench::writeHeatmaps(a.substr(heatmaps.size()));
+  }
   benchmark::Initialize(&argc, argv);
   tessera::bench::registerAll();
   benchmark::RunSpecifiedBenchmarks();
