@@ -6,6 +6,7 @@
 
 #include <tbb/task_arena.h>
 
+#include "core/resource_budget.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
 #include "lighting/flat_pass.h"
@@ -67,6 +68,35 @@ void addDefaultLights(std::vector<Light>& lights, Vec3& ambient, const FrameCame
   lights.push_back(l);
 }
 
+// SCENES.md's framing with RenderSettings' overrides: yfov (the distance
+// keeps the bounding sphere in view), eye and target; the clip planes follow
+// the eye's distance to the centre as the framing's do.
+Camera framedCamera(const Bounds& bounds, const RenderSettings& s) {
+  Camera c = defaultCamera(bounds);
+  if (!s.fov && !s.look_from && !s.look_at) return c;
+  Vec3 centre(0.0f);
+  float r = 1.0f;
+  if (!bounds.empty()) {
+    centre = 0.5f * (bounds.lo + bounds.hi);
+    r = std::max(0.5f * glm::length(bounds.hi - bounds.lo), 1e-6f);
+  }
+  if (s.fov) c.yfov = *s.fov;
+  const Vec3 target = s.look_at.value_or(centre);
+  const Vec3 eye = s.look_from.value_or(target + Vec3(0.0f, 0.0f, r / std::sin(0.5f * c.yfov)));
+  Vec3 forward = target - eye;
+  if (!(glm::length(forward) > 0.0f)) forward = Vec3(0.0f, 0.0f, -1.0f);
+  forward = glm::normalize(forward);
+  // World +Y is up unless the view is along it.
+  const Vec3 up_hint = std::fabs(forward.y) > 0.999f ? Vec3(0.0f, 0.0f, -1.0f) : Vec3(0, 1, 0);
+  const Vec3 right = glm::normalize(glm::cross(forward, up_hint));
+  const Vec3 up = glm::cross(right, forward);
+  c.camera_to_world = Mat4(Vec4(right, 0.0f), Vec4(up, 0.0f), Vec4(-forward, 0.0f), Vec4(eye, 1.0f));
+  const float dist = glm::length(centre - eye);
+  c.znear = std::max((dist - r) / 2.0f, std::max(dist, r) * 1e-4f);
+  c.zfar = 1.5f * (dist + r);
+  return c;
+}
+
 }  // namespace
 
 const RgbaImage* Frame::image(ShadingVariant v) const {
@@ -115,13 +145,21 @@ Status validateScene(const Scene& scene) {
 Expected<Frame> render(const Scene& scene, const RenderSettings& settings) {
   if (Status s = validateSettings(settings); !s) return s.error();
   if (Status s = validateScene(scene); !s) return s.error();
+  if (Status s = checkFrameBudget(scene, settings, settings.memory_budget, "scene"); !s)
+    return s.error();
 
   Frame frame;
   Camera camera;
-  if (scene.camera) {
+  if (scene.camera && !settings.default_camera) {
     camera = *scene.camera;
+    if (settings.fov || settings.look_from || settings.look_at)
+      frame.warnings.push_back(
+          "the field of view and look-from/look-at apply to the default camera; the scene's "
+          "camera is used (choose the default camera to frame the scene)");
   } else {
-    camera = defaultCamera(sceneBounds(scene));
+    if (settings.fov && !(*settings.fov > 0.0f && *settings.fov < kPi))
+      return makeError(ErrorKind::Usage, "field of view must be between 0 and 180 degrees");
+    camera = framedCamera(sceneBounds(scene), settings);
   }
   Expected<ImageSize> size = resolveImageSize(settings.width, settings.height, &camera);
   if (!size) return size.error();

@@ -36,6 +36,16 @@ struct RenderSettings {
   int lighting_tile = 16;                    // lighting tile side, 4..32 pixels
   bool light_count = false;  // fill Frame::light_count (lights evaluated per pixel)
   bool default_lights = true;  // SCENES.md's rig for a scene without lights and ambient
+  // Bytes the frame may allocate (core/resource_budget.h); 0: half of memory.
+  // render() refuses a larger frame with ErrorKind::Resource before allocating.
+  uint64_t memory_budget = 0;
+  // The default framing (SCENES.md) and its overrides. They apply when the
+  // scene has no camera, or always with default_camera; otherwise they are
+  // ignored with a warning.
+  bool default_camera = false;       // frame the scene even when it has a camera
+  std::optional<float> fov;          // yfov in radians, in (0, pi); the distance follows it
+  std::optional<Vec3> look_from;     // eye (default: the framing's)
+  std::optional<Vec3> look_at;       // target (default: the bounding box's centre)
   Progress* progress = nullptr;  // optional
 };
 

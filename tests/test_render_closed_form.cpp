@@ -227,5 +227,18 @@ TEST(RenderClosedForm, BackgroundIsEmptyWithInfiniteDepthAndZeroAlpha) {
   EXPECT_EQ(img.a[i], 0.0f);
 }
 
+TEST(RenderClosedForm, FrameOverTheMemoryBudgetIsAResourceErrorBeforeAllocating) {
+  RenderSettings settings;
+  settings.width = 16384;
+  settings.height = 16384;  // 88 B/pixel G-buffer alone: 22 GiB
+  settings.memory_budget = uint64_t(1) << 30;
+  Expected<Frame> frame = render(planeScene(Vec3(0, 0, -5), Vec3(0, 0, 1), cases()[0].light),
+                                 settings);
+  ASSERT_FALSE(frame.ok());
+  EXPECT_EQ(frame.error().kind, ErrorKind::Resource);
+  EXPECT_NE(frame.error().message.find("memory budget"), std::string::npos)
+      << frame.error().message;
+}
+
 }  // namespace
 }  // namespace tessera
