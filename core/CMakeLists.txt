@@ -4,6 +4,7 @@ target_sources(tessera PRIVATE
   frame_camera.cpp
   frame_output.cpp
   gltf_loader.cpp
+  image_decode.cpp
   mesh_normals.cpp
   path_policy.cpp
   plane.cpp
@@ -12,4 +13,6 @@ target_sources(tessera PRIVATE
   render.cpp
   resource_budget.cpp
   stats_json.cpp
+  texture.cpp
+  texture_tangents.cpp
 )

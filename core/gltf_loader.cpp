@@ -11,10 +11,12 @@
 // wordexp path expansion -- CVE-2022-3008).
 #include "core/gltf_loader.h"
 
+#include "core/image_decode.h"
 #include "core/path_policy.h"
 #include "core/resource_budget.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cctype>
 #include <cmath>
@@ -27,6 +29,7 @@
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -183,11 +186,13 @@ std::optional<std::pair<uint32_t, uint32_t>> imageDimensions(const unsigned char
   return std::nullopt;
 }
 
-// The one place images pass: textures are a later feature, so nothing is
-// decoded yet, but an image whose header asks for more than the pixel limit
-// is refused here, before any decoder would allocate. Images inside a
-// bufferView are checked after validation (SceneBuilder::checkImages):
-// tinygltf hands their bytes over without checking the view's range.
+// tinygltf's image callback. Nothing is decoded here: an image whose header
+// asks for more than the pixel limit is refused at once, and the encoded
+// bytes of a URI image are kept (in Image::image) so that SceneBuilder
+// decodes only the images that textures use, once each, through
+// core/image_decode.h. Images inside a bufferView are checked after
+// validation (SceneBuilder::checkImages): tinygltf hands their bytes over
+// without checking the view's range.
 bool checkImageWithoutDecoding(tinygltf::Image* image, const int index, std::string* err,
                                std::string*, int, int, const unsigned char* bytes, int size,
                                void* user) {
@@ -202,24 +207,26 @@ bool checkImageWithoutDecoding(tinygltf::Image* image, const int index, std::str
     if (err) *err += "image too large\n";
     return false;
   }
+  image->image.assign(bytes, bytes + size);
+  image->width = image->height = -1;  // encoded, not decoded
+  image->as_is = true;
   return true;
 }
 
 // The metallic-roughness mapping of SCENES.md "Materials".
+// (core/material.h's mapMetallicRoughness, which the resolve stage also uses
+// per pixel for textured materials, so both agree bit for bit.)
 Material fromMetallicRoughness(Vec3 base, double metallic, double roughness, Vec3 emission) {
-  // The factors are defined on [0, 1]; outside it the mapping gives negative
-  // coefficients.
-  const float m = static_cast<float>(std::clamp(metallic, 0.0, 1.0));
-  const double rho = std::clamp(roughness, 0.0, 1.0);
-  const double rho4 = rho * rho * rho * rho;
+  const PhongCoefficients c = mapMetallicRoughness(base, static_cast<float>(metallic),
+                                                   static_cast<float>(roughness));
   Material out;
-  out.diffuse = base * (1.0f - m);
-  out.specular = glm::mix(Vec3(0.04f), base, m);
-  out.ambient = out.diffuse;
+  out.diffuse = c.kd;
+  out.specular = c.ks;
+  out.ambient = c.ka;
   out.emission = emission;
-  // rho = 0 would divide by zero; the clamp's upper end is the limit.
-  out.shininess =
-      rho4 > 0.0 ? static_cast<float>(std::clamp(2.0 / rho4 - 2.0, 1.0, 2048.0)) : 2048.0f;
+  out.shininess = c.shininess;
+  out.metallic = static_cast<float>(metallic);
+  out.roughness = static_cast<float>(roughness);
   return out;
 }
 
@@ -237,13 +244,17 @@ bool finite(const glm::dmat4& m) {
 }
 
 // Which accessor shapes and component types a use accepts (glTF 2.0 3.7.2).
-enum class AccessorUse { Vec3Float, TexCoord, Index };
+// Vec3Float: POSITION and NORMAL; Tangent: TANGENT (VEC4); Color: COLOR_0
+// (VEC3 or VEC4, read as 4 components, alpha 1 for VEC3).
+enum class AccessorUse { Vec3Float, TexCoord, Index, Tangent, Color };
 
 int componentCount(AccessorUse use) {
   switch (use) {
     case AccessorUse::Vec3Float: return 3;
     case AccessorUse::TexCoord: return 2;
     case AccessorUse::Index: return 1;
+    case AccessorUse::Tangent: return 4;
+    case AccessorUse::Color: return 4;
   }
   return 1;
 }
@@ -253,6 +264,8 @@ int expectedType(AccessorUse use) {
     case AccessorUse::Vec3Float: return TINYGLTF_TYPE_VEC3;
     case AccessorUse::TexCoord: return TINYGLTF_TYPE_VEC2;
     case AccessorUse::Index: return TINYGLTF_TYPE_SCALAR;
+    case AccessorUse::Tangent: return TINYGLTF_TYPE_VEC4;
+    case AccessorUse::Color: return TINYGLTF_TYPE_VEC4;
   }
   return TINYGLTF_TYPE_SCALAR;
 }
@@ -270,13 +283,26 @@ const char* typeName(int type) {
   }
 }
 
-bool componentTypeAllowed(AccessorUse use, int component_type, bool normalized) {
+// glTF 2.0 3.7.2.1, plus KHR_mesh_quantization (`quantized`), which lets
+// positions, normals, tangents and texcoords be (normalized) 8- and 16-bit
+// integers of either sign.
+bool componentTypeAllowed(AccessorUse use, int component_type, bool normalized,
+                          bool quantized = false) {
+  const bool is_float = component_type == TINYGLTF_COMPONENT_TYPE_FLOAT;
+  const bool small_int = component_type == TINYGLTF_COMPONENT_TYPE_BYTE ||
+                         component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                         component_type == TINYGLTF_COMPONENT_TYPE_SHORT ||
+                         component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  const bool unsigned_small = component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                              component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  const bool signed_small = component_type == TINYGLTF_COMPONENT_TYPE_BYTE ||
+                            component_type == TINYGLTF_COMPONENT_TYPE_SHORT;
   switch (use) {
-    case AccessorUse::Vec3Float: return component_type == TINYGLTF_COMPONENT_TYPE_FLOAT;
+    case AccessorUse::Vec3Float: return is_float || (quantized && small_int);
+    case AccessorUse::Tangent: return is_float || (quantized && signed_small && normalized);
     case AccessorUse::TexCoord:
-      return component_type == TINYGLTF_COMPONENT_TYPE_FLOAT ||
-             (normalized && (component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
-                             component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT));
+      return is_float || (normalized && unsigned_small) || (quantized && small_int);
+    case AccessorUse::Color: return is_float || (normalized && unsigned_small);
     case AccessorUse::Index:
       return component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
              component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
@@ -287,8 +313,14 @@ bool componentTypeAllowed(AccessorUse use, int component_type, bool normalized) 
 
 const char* allowedComponentTypes(AccessorUse use) {
   switch (use) {
-    case AccessorUse::Vec3Float: return "FLOAT (5126)";
-    case AccessorUse::TexCoord: return "FLOAT, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT";
+    case AccessorUse::Vec3Float:
+      return "FLOAT (5126), or 8/16-bit integers with KHR_mesh_quantization";
+    case AccessorUse::Tangent:
+      return "FLOAT, or normalized BYTE or SHORT with KHR_mesh_quantization";
+    case AccessorUse::TexCoord:
+      return "FLOAT, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT (any 8/16-bit integer with "
+             "KHR_mesh_quantization)";
+    case AccessorUse::Color: return "FLOAT, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT";
     case AccessorUse::Index: return "UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT";
   }
   return "";
@@ -297,15 +329,28 @@ const char* allowedComponentTypes(AccessorUse use) {
 // Only the component types componentTypeAllowed admits reach here.
 size_t componentSize(int component_type) {
   switch (component_type) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
     default: return 4;  // FLOAT, UNSIGNED_INT
   }
 }
 
+// Normalized integers as glTF 2.0 3.11 maps them: unsigned c / (2^n - 1),
+// signed max(c / (2^(n-1) - 1), -1).
 double decodeComponent(const unsigned char* p, int component_type, bool normalized) {
   switch (component_type) {
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      const int8_t v = static_cast<int8_t>(p[0]);
+      return normalized ? std::max(v / 127.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      int16_t v;
+      std::memcpy(&v, p, sizeof v);
+      return normalized ? std::max(v / 32767.0, -1.0) : v;
+    }
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
       uint16_t v;
       std::memcpy(&v, p, sizeof v);
@@ -331,11 +376,12 @@ std::string lightTypeName(const std::string& type) { return "\"" + type + "\""; 
 class SceneBuilder {
  public:
   SceneBuilder(std::string file, const tinygltf::Model& model, std::vector<std::string>& warnings,
-               uint64_t max_image_pixels)
+               uint64_t max_image_pixels, uint64_t& budget_left)
       : file_(std::move(file)),
         model_(model),
         warnings_(warnings),
-        max_image_pixels_(max_image_pixels) {}
+        max_image_pixels_(max_image_pixels),
+        budget_left_(budget_left) {}
 
   Status build(const LoadOptions& options, const std::string& fallback_name, Scene& scene);
 
@@ -360,6 +406,13 @@ class SceneBuilder {
   Status buildMesh(size_t mesh_index, size_t primitive_index, Mesh& out);
   Status addLight(size_t node_index, const glm::dmat4& world);
   Status setCamera(size_t node_index, const glm::dmat4& world);
+  Status makeCamera(size_t node_index, const glm::dmat4& world, Camera& camera) const;
+  Status textureRef(const tinygltf::TextureInfo& info, const std::string& path, ColorSpace space,
+                    TextureRef& out);
+  Status textureRef(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
+                    const std::string& path, ColorSpace space, TextureRef& out);
+  Status textureOf(size_t texture_index, ColorSpace space, int32_t& out);
+  Status decodedImage(size_t image_index, const DecodedImage*& out);
 
   template <class T>
   Status readAccessor(int index, const std::string& user, AccessorUse use, std::vector<T>& out,
@@ -378,7 +431,13 @@ class SceneBuilder {
   const tinygltf::Model& model_;
   std::vector<std::string>& warnings_;
   uint64_t max_image_pixels_;
+  uint64_t& budget_left_;
+  bool quantized_ = false;  // KHR_mesh_quantization is used
   Scene scene_;
+  // Decoded once per image; one Texture (mip chain) per image and colour space.
+  std::vector<std::optional<DecodedImage>> images_;
+  std::vector<std::array<int32_t, 2>> texture_of_image_;
+  std::vector<std::pair<int, glm::dmat4>> camera_nodes_;
   // Per glTF mesh and primitive: -2 not built yet, -1 skipped, else the index
   // in scene_.meshes, so a primitive used by several nodes is stored once.
   std::vector<std::vector<int>> mesh_cache_;
@@ -436,15 +495,18 @@ Status SceneBuilder::readAccessor(int index, const std::string& user, AccessorUs
   const std::string path = indexed("accessors", static_cast<size_t>(index));
   const std::string who = user + " (" + path + ")";
   const tinygltf::Accessor& accessor = model_.accessors[static_cast<size_t>(index)];
-  if (accessor.type != expectedType(use))
+  // COLOR_0 may be VEC3: read as RGBA with A = 1.
+  const bool color3 = use == AccessorUse::Color && accessor.type == TINYGLTF_TYPE_VEC3;
+  if (accessor.type != expectedType(use) && !color3)
     return fail(who + " has type " + typeName(accessor.type) + ", expected " +
-                typeName(expectedType(use)));
-  if (!componentTypeAllowed(use, accessor.componentType, accessor.normalized))
+                typeName(expectedType(use)) + (use == AccessorUse::Color ? " or VEC3" : ""));
+  if (!componentTypeAllowed(use, accessor.componentType, accessor.normalized, quantized_))
     return fail(who + " has componentType " + std::to_string(accessor.componentType) +
                 (accessor.normalized ? " (normalized)" : "") + ", expected " +
                 allowedComponentTypes(use));
 
-  const size_t components = static_cast<size_t>(componentCount(use));
+  const size_t out_components = static_cast<size_t>(componentCount(use));
+  const size_t components = color3 ? 3 : out_components;
   const size_t component_size = componentSize(accessor.componentType);
   const size_t element_size = components * component_size;
   count = accessor.count;
@@ -461,11 +523,13 @@ Status SceneBuilder::readAccessor(int index, const std::string& user, AccessorUs
         !s.ok())
       return s;
   }
-  out.assign(count * components, T{});
+  out.assign(count * out_components, T{});
+  if (color3)
+    for (size_t i = 0; i < count; ++i) out[i * 4 + 3] = T(1);
   if (data != nullptr) {
     for (size_t i = 0; i < count; ++i)
       for (size_t c = 0; c < components; ++c)
-        out[i * components + c] = static_cast<T>(decodeComponent(
+        out[i * out_components + c] = static_cast<T>(decodeComponent(
             data + i * stride + c * component_size, accessor.componentType, accessor.normalized));
   }
 
@@ -507,7 +571,7 @@ Status SceneBuilder::readAccessor(int index, const std::string& user, AccessorUs
                   std::to_string(count));
     const size_t i = static_cast<size_t>(target);
     for (size_t c = 0; c < components; ++c)
-      out[i * components + c] =
+      out[i * out_components + c] =
           static_cast<T>(decodeComponent(value_data + k * value_stride + c * component_size,
                                          accessor.componentType, accessor.normalized));
   }
@@ -794,15 +858,198 @@ Status SceneBuilder::checkImages() const {
   return {};
 }
 
+// The extensions Tessera reads; others in extensionsUsed are ignored
+// silently (glTF says a loader may), in extensionsRequired with a warning.
+bool supportedExtension(const std::string& name) {
+  return name == "KHR_lights_punctual" || name == "KHR_texture_transform" ||
+         name == "KHR_materials_emissive_strength" || name == "KHR_mesh_quantization";
+}
+
 Status SceneBuilder::checkExtensions() {
+  for (const std::string& name : model_.extensionsUsed)
+    quantized_ = quantized_ || name == "KHR_mesh_quantization";
   for (const std::string& name : model_.extensionsRequired) {
+    quantized_ = quantized_ || name == "KHR_mesh_quantization";
     // Compressed geometry cannot be read at all without the extension.
     if (name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression")
       return fail("requires extension " + name + " (compressed geometry), which is not supported");
-    if (name != "KHR_lights_punctual")
+    if (!supportedExtension(name))
       warn("requires extension " + name + ", which is not supported; it is ignored");
   }
-  if (!model_.textures.empty()) warn("textures are not supported yet; using material factors");
+  images_.assign(model_.images.size(), std::nullopt);
+  texture_of_image_.assign(model_.images.size(), {-1, -1});
+  return {};
+}
+
+// The image's pixels, decoded on first use (core/image_decode.h) and kept
+// for the other textures and colour spaces that use it.
+Status SceneBuilder::decodedImage(size_t image_index, const DecodedImage*& out) {
+  std::optional<DecodedImage>& slot = images_[image_index];
+  if (!slot) {
+    const tinygltf::Image& image = model_.images[image_index];
+    const std::string what = file_ + ": " + indexed("images", image_index);
+    const unsigned char* bytes = nullptr;
+    size_t size = 0;
+    if (image.bufferView >= 0) {  // in range: checkIndices checked the view
+      const tinygltf::BufferView& view = model_.bufferViews[static_cast<size_t>(image.bufferView)];
+      bytes = model_.buffers[static_cast<size_t>(view.buffer)].data.data() + view.byteOffset;
+      size = view.byteLength;
+    } else if (image.as_is) {  // the encoded bytes checkImageWithoutDecoding kept
+      bytes = image.image.data();
+      size = image.image.size();
+    }
+    if (bytes == nullptr || size == 0)
+      return makeError(ErrorKind::Scene, what + " has no image data (neither a uri nor a bufferView)");
+    Expected<DecodedImage> decoded = decodeImage(bytes, size, max_image_pixels_, what);
+    if (!decoded) return decoded.error();
+    if (decoded->rgba.size() > budget_left_)
+      return makeError(ErrorKind::Resource, what + " needs " +
+                                                std::to_string(decoded->rgba.size() >> 20) +
+                                                " MiB decoded, over the memory budget left");
+    budget_left_ -= decoded->rgba.size();
+    slot = std::move(*decoded);
+  }
+  out = &*slot;
+  return {};
+}
+
+Status SceneBuilder::textureOf(size_t image_index, ColorSpace space, int32_t& out) {
+  int32_t& cached = texture_of_image_[image_index][space == ColorSpace::Srgb ? 1 : 0];
+  if (cached < 0) {
+    const DecodedImage* image = nullptr;
+    if (Status s = decodedImage(image_index, image); !s.ok()) return s;
+    const uint64_t bytes = textureBytes(image->width, image->height);
+    if (bytes > budget_left_)
+      return makeError(ErrorKind::Resource,
+                       file_ + ": " + indexed("images", image_index) + "'s mip chain needs " +
+                           std::to_string(bytes >> 20) + " MiB, over the memory budget left");
+    budget_left_ -= bytes;
+    const tinygltf::Image& source = model_.images[image_index];
+    cached = static_cast<int32_t>(scene_.textures.size());
+    scene_.textures.push_back(std::make_shared<const Texture>(
+        makeTexture(image->rgba.data(), image->width, image->height, space,
+                    source.name.empty() ? source.uri : source.name)));
+  }
+  out = cached;
+  return {};
+}
+
+Status SceneBuilder::textureRef(const tinygltf::TextureInfo& info, const std::string& path,
+                                ColorSpace space, TextureRef& out) {
+  return textureRef(info.index, info.texCoord, info.extensions, path, space, out);
+}
+
+// A material's textureInfo: its texture's image (decoded once) and sampler,
+// the texcoord set and KHR_texture_transform.
+Status SceneBuilder::textureRef(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
+                                const std::string& path, ColorSpace space, TextureRef& out) {
+  out = TextureRef{};
+  if (index < 0) return {};
+  const tinygltf::Texture& texture = model_.textures[static_cast<size_t>(index)];
+  const std::string texture_path = indexed("textures", static_cast<size_t>(index));
+  UvTransform transform;
+  const auto ext = extensions.find("KHR_texture_transform");
+  if (ext != extensions.end()) {
+    const Value& t = ext->second;
+    const std::string ext_path = path + ".extensions.KHR_texture_transform";
+    if (!t.IsObject()) return fail(ext_path + " must be a JSON object");
+    auto pair = [&](const char* key, Vec2& v) -> Status {
+      if (!t.Has(key)) return {};
+      const Value& a = t.Get(key);
+      if (!a.IsArray() || a.ArrayLen() != 2 || !a.Get(0).IsNumber() || !a.Get(1).IsNumber() ||
+          !finiteFloat(a.Get(0).GetNumberAsDouble()) || !finiteFloat(a.Get(1).GetNumberAsDouble()))
+        return fail(ext_path + "." + key + " must be an array of 2 finite numbers");
+      v = Vec2(static_cast<float>(a.Get(0).GetNumberAsDouble()),
+               static_cast<float>(a.Get(1).GetNumberAsDouble()));
+      return {};
+    };
+    if (Status s = pair("offset", transform.offset); !s.ok()) return s;
+    if (Status s = pair("scale", transform.scale); !s.ok()) return s;
+    if (t.Has("rotation")) {
+      const Value& r = t.Get("rotation");
+      if (!r.IsNumber() || !finiteFloat(r.GetNumberAsDouble()))
+        return fail(ext_path + ".rotation must be a finite number");
+      transform.rotation = static_cast<float>(r.GetNumberAsDouble());
+    }
+    if (t.Has("texCoord")) {  // overrides the textureInfo's own
+      const Value& c = t.Get("texCoord");
+      if (!c.IsNumber() || c.GetNumberAsDouble() < 0.0 ||
+          c.GetNumberAsDouble() != std::floor(c.GetNumberAsDouble()))
+        return fail(ext_path + ".texCoord must be an integer >= 0");
+      texcoord = static_cast<int>(std::min(c.GetNumberAsDouble(), 1e6));
+    }
+  }
+  if (texcoord < 0) return fail(path + ".texCoord must be >= 0");
+  if (texcoord > 1) {
+    warn(path + " uses TEXCOORD_" + std::to_string(texcoord) +
+         "; only TEXCOORD_0 and TEXCOORD_1 are read, so the texture is ignored");
+    return {};
+  }
+  if (texture.source < 0) {
+    warn(texture_path + " has no image in a format Tessera reads (PNG, JPEG); it is ignored");
+    return {};
+  }
+  Sampler sampler;
+  if (texture.sampler >= 0) {
+    const tinygltf::Sampler& source = model_.samplers[static_cast<size_t>(texture.sampler)];
+    const std::string sampler_path = indexed("samplers", static_cast<size_t>(texture.sampler));
+    auto wrap = [&](int mode, const char* field, Wrap& w) -> Status {
+      switch (mode) {
+        case TINYGLTF_TEXTURE_WRAP_REPEAT: w = Wrap::Repeat; return {};
+        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: w = Wrap::ClampToEdge; return {};
+        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: w = Wrap::MirroredRepeat; return {};
+        default:
+          return fail(sampler_path + "." + field + " " + std::to_string(mode) +
+                      " is not 10497, 33071 or 33648");
+      }
+    };
+    if (Status s = wrap(source.wrapS, "wrapS", sampler.wrap_s); !s.ok()) return s;
+    if (Status s = wrap(source.wrapT, "wrapT", sampler.wrap_t); !s.ok()) return s;
+    switch (source.magFilter) {
+      case -1:
+      case TINYGLTF_TEXTURE_FILTER_LINEAR: sampler.mag = Filter::Linear; break;
+      case TINYGLTF_TEXTURE_FILTER_NEAREST: sampler.mag = Filter::Nearest; break;
+      default:
+        return fail(sampler_path + ".magFilter " + std::to_string(source.magFilter) +
+                    " is not 9728 or 9729");
+    }
+    // An absent minFilter gets trilinear filtering (SCENES.md).
+    switch (source.minFilter) {
+      case -1:
+      case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR:
+        sampler = Sampler{sampler.wrap_s, sampler.wrap_t, sampler.mag, Filter::Linear, true,
+                          Filter::Linear};
+        break;
+      case TINYGLTF_TEXTURE_FILTER_NEAREST:
+        sampler.min = Filter::Nearest;
+        sampler.mipmaps = false;
+        break;
+      case TINYGLTF_TEXTURE_FILTER_LINEAR:
+        sampler.min = Filter::Linear;
+        sampler.mipmaps = false;
+        break;
+      case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST:
+        sampler.min = Filter::Nearest;
+        sampler.mip = Filter::Nearest;
+        break;
+      case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST:
+        sampler.min = Filter::Linear;
+        sampler.mip = Filter::Nearest;
+        break;
+      case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR:
+        sampler.min = Filter::Nearest;
+        sampler.mip = Filter::Linear;
+        break;
+      default:
+        return fail(sampler_path + ".minFilter " + std::to_string(source.minFilter) +
+                    " is not a glTF filter (9728, 9729, 9984..9987)");
+    }
+  }
+  if (Status s = textureOf(static_cast<size_t>(texture.source), space, out.texture); !s.ok())
+    return s;
+  out.texcoord = static_cast<uint8_t>(texcoord);
+  out.sampler = sampler;
+  out.transform = transform;
   return {};
 }
 
@@ -812,10 +1059,16 @@ Status SceneBuilder::convertMaterial(size_t index, Material& out) {
   const tinygltf::PbrMetallicRoughness& pbr = source.pbrMetallicRoughness;
 
   Vec3 base(1.0f);
+  float base_alpha = 1.0f;
   if (pbr.baseColorFactor.size() >= 3)
     base =
         Vec3(static_cast<float>(pbr.baseColorFactor[0]), static_cast<float>(pbr.baseColorFactor[1]),
              static_cast<float>(pbr.baseColorFactor[2]));
+  if (pbr.baseColorFactor.size() == 4) {
+    if (!finiteFloat(pbr.baseColorFactor[3]))
+      return fail(path + " has a factor that is not a finite number");
+    base_alpha = static_cast<float>(pbr.baseColorFactor[3]);
+  }
   Vec3 emission(0.0f);
   if (source.emissiveFactor.size() == 3)
     emission = Vec3(static_cast<float>(source.emissiveFactor[0]),
@@ -825,27 +1078,69 @@ Status SceneBuilder::convertMaterial(size_t index, Material& out) {
       !finiteFloat(pbr.roughnessFactor))
     return fail(path + " has a factor that is not a finite number");
 
+  // KHR_materials_emissive_strength scales the emissive factor (and so the
+  // texture) beyond 1.
+  const auto strength = source.extensions.find("KHR_materials_emissive_strength");
+  if (strength != source.extensions.end()) {
+    const Value& v = strength->second;
+    const std::string ext_path = path + ".extensions.KHR_materials_emissive_strength";
+    if (!v.IsObject()) return fail(ext_path + " must be a JSON object");
+    if (v.Has("emissiveStrength")) {
+      const Value& e = v.Get("emissiveStrength");
+      if (!e.IsNumber() || !finiteFloat(e.GetNumberAsDouble()) || e.GetNumberAsDouble() < 0.0)
+        return fail(ext_path + ".emissiveStrength must be a finite number >= 0");
+      emission *= static_cast<float>(e.GetNumberAsDouble());
+      if (!isFinite(emission)) return fail(ext_path + ".emissiveStrength overflows the emission");
+    }
+  }
   out = fromMetallicRoughness(base, pbr.metallicFactor, pbr.roughnessFactor, emission);
   out.name = source.name;
+  out.base_color = Vec4(base, base_alpha);
+  if (Status s = textureRef(pbr.baseColorTexture, path + ".pbrMetallicRoughness.baseColorTexture",
+                            ColorSpace::Srgb, out.base_color_texture);
+      !s.ok())
+    return s;
+  if (Status s = textureRef(pbr.metallicRoughnessTexture,
+                            path + ".pbrMetallicRoughness.metallicRoughnessTexture",
+                            ColorSpace::Linear, out.metallic_roughness_texture);
+      !s.ok())
+    return s;
+  if (Status s = textureRef(source.emissiveTexture, path + ".emissiveTexture", ColorSpace::Srgb,
+                            out.emissive_texture);
+      !s.ok())
+    return s;
+  if (Status s = textureRef(source.normalTexture.index, source.normalTexture.texCoord,
+                            source.normalTexture.extensions, path + ".normalTexture",
+                            ColorSpace::Linear, out.normal_texture);
+      !s.ok())
+    return s;
+  if (!finiteFloat(source.normalTexture.scale))
+    return fail(path + ".normalTexture.scale must be a finite number");
+  out.normal_scale = static_cast<float>(source.normalTexture.scale);
 
   const Value* phong = nullptr;
   if (Status s = phongObject(source.extras, path, phong); !s.ok()) return s;
   if (phong != nullptr) {
     // Each field present overrides its own coefficient only.
     std::optional<Vec3> triple;
-    const std::pair<const char*, Vec3*> fields[] = {{"ambient", &out.ambient},
-                                                    {"diffuse", &out.diffuse},
-                                                    {"specular", &out.specular},
-                                                    {"emission", &out.emission}};
-    for (const auto& [key, target] : fields) {
+    const std::tuple<const char*, Vec3*, PhongField> fields[] = {
+        {"ambient", &out.ambient, kPhongAmbient},
+        {"diffuse", &out.diffuse, kPhongDiffuse},
+        {"specular", &out.specular, kPhongSpecular},
+        {"emission", &out.emission, kPhongEmission}};
+    for (const auto& [key, target, bit] : fields) {
       if (Status s = readTriple(*phong, key, path, triple); !s.ok()) return s;
-      if (triple) *target = *triple;
+      if (triple) {
+        *target = *triple;
+        out.phong_fixed |= bit;
+      }
     }
     std::optional<double> shininess;
     if (Status s = readNumber(*phong, "shininess", path, shininess); !s.ok()) return s;
     if (shininess) {
       if (*shininess < 0.0) return fail(path + ".extras.phong.shininess must be >= 0");
       out.shininess = static_cast<float>(*shininess);
+      out.phong_fixed |= kPhongShininess;
     }
   }
 
@@ -854,6 +1149,7 @@ Status SceneBuilder::convertMaterial(size_t index, Material& out) {
     out.alpha_mode = AlphaMode::Mask;
   } else if (source.alphaMode == "BLEND") {
     out.alpha_mode = AlphaMode::Blend;
+    warn(path + " has alphaMode BLEND; Tessera draws it opaque");
   } else {
     if (source.alphaMode != "OPAQUE")
       warn(path + ".alphaMode \"" + source.alphaMode + "\" is unknown; using OPAQUE");
@@ -1008,6 +1304,25 @@ Status SceneBuilder::buildMesh(size_t mesh_index, size_t primitive_index, Mesh& 
         !s.ok())
       return s;
   }
+  if (attribute("TEXCOORD_1") >= 0) {
+    if (Status s = readVectors("TEXCOORD_1", AccessorUse::TexCoord, vertex_count, out.texcoords1);
+        !s.ok())
+      return s;
+  }
+  if (attribute("COLOR_0") >= 0) {
+    if (Status s = readVectors("COLOR_0", AccessorUse::Color, vertex_count, out.colors); !s.ok())
+      return s;
+  }
+  const bool has_tangents = attribute("TANGENT") >= 0;
+  if (has_tangents) {
+    if (Status s = readVectors("TANGENT", AccessorUse::Tangent, vertex_count, out.tangents);
+        !s.ok())
+      return s;
+    for (Vec4& t : out.tangents) {  // unit xyz, w = +-1 (quantized files round)
+      const float len = glm::length(Vec3(t));
+      t = len > 0.0f ? Vec4(Vec3(t) / len, t.w < 0.0f ? -1.0f : 1.0f) : Vec4(1, 0, 0, 1);
+    }
+  }
 
   if (primitive.indices >= 0) {
     const std::string indices_path = path + ".indices";
@@ -1042,6 +1357,10 @@ Status SceneBuilder::buildMesh(size_t mesh_index, size_t primitive_index, Mesh& 
   }
 
   if (!has_normals) computeVertexNormals(out);
+  // A normal map needs a tangent frame: computed from the texcoord set it uses.
+  const Material& material = scene_.materials[out.material];
+  if (material.normal_texture.valid() && !has_tangents)
+    computeTangents(out, material.normal_texture.texcoord);
   return {};
 }
 
@@ -1178,6 +1497,14 @@ Status SceneBuilder::addLight(size_t node_index, const glm::dmat4& world) {
 }
 
 Status SceneBuilder::setCamera(size_t node_index, const glm::dmat4& world) {
+  Camera camera;
+  if (Status s = makeCamera(node_index, world, camera); !s.ok()) return s;
+  scene_.camera = std::move(camera);
+  return {};
+}
+
+Status SceneBuilder::makeCamera(size_t node_index, const glm::dmat4& world,
+                                Camera& out) const {
   const tinygltf::Node& node = model_.nodes[node_index];
   const size_t c = static_cast<size_t>(node.camera);
   const tinygltf::Camera& source = model_.cameras[c];
@@ -1219,7 +1546,7 @@ Status SceneBuilder::setCamera(size_t node_index, const glm::dmat4& world) {
     return fail(path + ".type \"" + source.type + "\" is neither perspective nor orthographic");
   }
   camera.camera_to_world = Mat4(world);
-  scene_.camera = std::move(camera);
+  out = std::move(camera);
   return {};
 }
 
@@ -1236,11 +1563,13 @@ Status SceneBuilder::visitNode(size_t node_index, const glm::dmat4& world) {
     if (static_cast<size_t>(node.camera) >= model_.cameras.size())
       return fail(path + ".camera refers to camera " + std::to_string(node.camera) +
                   ", which does not exist");
-    // The lowest node index wins, whatever the traversal order.
+    // The lowest node index wins, whatever the traversal order; every one
+    // is kept for --camera.
     if (camera_node_ < 0 || static_cast<int>(node_index) < camera_node_) {
       camera_node_ = static_cast<int>(node_index);
       camera_world_ = world;
     }
+    camera_nodes_.emplace_back(static_cast<int>(node_index), world);
   }
   return addLight(node_index, world);
 }
@@ -1309,6 +1638,14 @@ Status SceneBuilder::build(const LoadOptions& options, const std::string& fallba
     if (Status s = visitNode(n, world); !s.ok()) return s;
     const std::vector<int>& children = model_.nodes[n].children;
     for (auto it = children.rbegin(); it != children.rend(); ++it) stack.emplace_back(*it, world);
+  }
+  std::sort(camera_nodes_.begin(), camera_nodes_.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [node, world] : camera_nodes_) {
+    Camera camera;
+    if (Status s = makeCamera(static_cast<size_t>(node), world, camera); !s.ok()) return s;
+    scene_.cameras.push_back(std::move(camera));
+    scene_.camera_indices.push_back(model_.nodes[static_cast<size_t>(node)].camera);
   }
   if (camera_node_ >= 0) {
     if (Status s = setCamera(static_cast<size_t>(camera_node_), camera_world_); !s.ok()) return s;
@@ -1417,7 +1754,7 @@ Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
     for (const std::string& line : messageLines(warn))
       loaded.warnings.push_back(file + ": " + line);
 
-    SceneBuilder builder(file, model, loaded.warnings, options.max_image_pixels);
+    SceneBuilder builder(file, model, loaded.warnings, options.max_image_pixels, ctx.budget_left);
     if (Status s = builder.build(options, std::filesystem::path(name).stem().string(),
                                  loaded.scene);
         !s.ok())
@@ -1429,6 +1766,30 @@ Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
     // tinygltf and its JSON parser may throw on malformed input.
     return fail(oneLine(e.what()));
   }
+}
+
+Expected<Camera> selectCamera(const Scene& scene, const std::string& index_or_name) {
+  const bool numeric = !index_or_name.empty() &&
+                       std::all_of(index_or_name.begin(), index_or_name.end(),
+                                   [](unsigned char c) { return std::isdigit(c) != 0; });
+  for (size_t i = 0; i < scene.cameras.size(); ++i) {
+    const bool match =
+        numeric ? i < scene.camera_indices.size() &&
+                      std::to_string(scene.camera_indices[i]) == index_or_name
+                : scene.cameras[i].name == index_or_name;
+    if (match) return scene.cameras[i];
+  }
+  std::string known;
+  for (size_t i = 0; i < scene.cameras.size(); ++i) {
+    if (!known.empty()) known += ", ";
+    known += std::to_string(i < scene.camera_indices.size() ? scene.camera_indices[i] : -1) +
+             " \"" + scene.cameras[i].name + "\"";
+  }
+  return makeError(ErrorKind::Usage,
+                   "no camera " + std::string(numeric ? "" : "named ") + "\"" + index_or_name +
+                       "\" in the scene (" +
+                       (known.empty() ? std::string("it has no cameras") : "it has " + known) +
+                       "; \"default\" frames the scene)");
 }
 
 Expected<LoadedScene> loadGltf(const std::filesystem::path& path, const LoadOptions& options) {

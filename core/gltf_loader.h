@@ -55,4 +55,9 @@ Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
                                          const std::filesystem::path& folder,
                                          const LoadOptions& options = {});
 
+// The scene's camera chosen by glTF camera index ("1") or by name (the
+// camera's, else its node's): the first camera node, in node order, that
+// matches. ErrorKind::Usage listing the cameras when none does.
+Expected<Camera> selectCamera(const Scene& scene, const std::string& index_or_name);
+
 }  // namespace tessera

@@ -1,5 +1,6 @@
 #include "gbuffer/frame_geometry.h"
 
+#include <cmath>
 #include <string>
 
 #include <tbb/blocked_range.h>
@@ -26,11 +27,42 @@ Expected<FrameGeometry> buildFrameGeometry(const Scene& scene, const FrameCamera
 
   FrameGeometry g;
   g.materials = scene.materials;
+  g.textures = scene.textures;
+  g.material_textures.resize(g.materials.size());
+  bool textured = false;
+  for (size_t m = 0; m < g.materials.size(); ++m) {
+    const Material& mat = g.materials[m];
+    MaterialTextures& t = g.material_textures[m];
+    t.base_color = makeTextureSlot(mat.base_color_texture, g.textures);
+    t.metallic_roughness = makeTextureSlot(mat.metallic_roughness_texture, g.textures);
+    t.emissive = makeTextureSlot(mat.emissive_texture, g.textures);
+    t.normal = makeTextureSlot(mat.normal_texture, g.textures);
+    t.textured = t.base_color.texture || t.metallic_roughness.texture || t.emissive.texture ||
+                 t.normal.texture;
+    t.masked = mat.alpha_mode == AlphaMode::Mask;
+    textured = textured || t.textured;
+  }
+  bool colored = false, tangents = false;
+  for (const MeshInstance& inst : scene.instances) {
+    const Mesh& mesh = scene.meshes[inst.mesh];
+    colored = colored || !mesh.colors.empty();
+    tangents = tangents || !mesh.tangents.empty();
+    g.has_masked = g.has_masked || g.material_textures[mesh.material].masked;
+  }
+  // A masked material tests base-colour alpha, which may come from a texture
+  // (texcoords) or from vertex colours.
+  const bool texcoords = textured || g.has_masked;
   g.world_to_clip = glm::dmat4(camera.view_to_clip) * glm::dmat4(camera.world_to_view);
   g.clip.resize(first_vertex.back());
   g.world_position.resize(first_vertex.back());
   g.world_normal.resize(first_vertex.back());
   g.vertex_material.resize(first_vertex.back());
+  if (texcoords) {
+    g.texcoord0.resize(first_vertex.back());
+    g.texcoord1.resize(first_vertex.back());
+  }
+  if (colored) g.color.resize(first_vertex.back());
+  if (tangents) g.world_tangent.resize(first_vertex.back());
   g.vertices.resize(3 * first_prim.back());
   g.material.resize(first_prim.back());
 
@@ -51,6 +83,35 @@ Expected<FrameGeometry> buildFrameGeometry(const Scene& scene, const FrameCamera
                           const float len = glm::length(n);
                           g.world_normal[v0 + v] = len > 0.0f ? n / len : Vec3(0, 0, 1);
                           g.vertex_material[v0 + v] = mesh.material;
+                        }
+                        if (texcoords) {
+                          for (size_t v = r.begin(); v != r.end(); ++v) {
+                            g.texcoord0[v0 + v] =
+                                v < mesh.texcoords.size() ? mesh.texcoords[v] : Vec2(0.0f);
+                            g.texcoord1[v0 + v] =
+                                v < mesh.texcoords1.size() ? mesh.texcoords1[v] : Vec2(0.0f);
+                          }
+                        }
+                        if (colored) {
+                          for (size_t v = r.begin(); v != r.end(); ++v)
+                            g.color[v0 + v] = v < mesh.colors.size() ? mesh.colors[v] : Vec4(1.0f);
+                        }
+                        if (tangents) {
+                          // Tangents are directions on the surface: they move
+                          // with m itself (normals with its inverse transpose).
+                          // A mirroring matrix flips the bitangent's side.
+                          const float sign = mirrored ? -1.0f : 1.0f;
+                          for (size_t v = r.begin(); v != r.end(); ++v) {
+                            Vec4 t(1.0f, 0.0f, 0.0f, 1.0f);
+                            if (v < mesh.tangents.size()) {
+                              const Vec3 d = Mat3(m) * Vec3(mesh.tangents[v]);
+                              const float len = glm::length(d);
+                              t = len > 0.0f && std::isfinite(len)
+                                      ? Vec4(d / len, mesh.tangents[v].w * sign)
+                                      : Vec4(1.0f, 0.0f, 0.0f, sign);
+                            }
+                            g.world_tangent[v0 + v] = t;
+                          }
                         }
                       });
     const size_t p0 = first_prim[i];

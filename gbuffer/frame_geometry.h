@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/error.h"
@@ -14,8 +15,17 @@
 #include "core/material.h"
 #include "core/math.h"
 #include "core/scene.h"
+#include "core/texture.h"
 
 namespace tessera {
+
+// A material's textures as plain pointers and sampler bytes, resolved once
+// per frame, so the resolve and the alpha test never look anything up.
+struct MaterialTextures {
+  TextureSlot base_color, metallic_roughness, emissive, normal;
+  bool textured = false;  // any of them
+  bool masked = false;    // alphaMode MASK: the raster walk alpha-tests its fragments
+};
 
 struct FrameGeometry {
   // Per vertex (all instances, concatenated in instance order).
@@ -23,10 +33,17 @@ struct FrameGeometry {
   std::vector<Vec3> world_position;
   std::vector<Vec3> world_normal;    // unit
   std::vector<uint32_t> vertex_material;  // the material of the vertex's mesh
+  // Filled only when some material or mesh uses them (else empty):
+  std::vector<Vec2> texcoord0, texcoord1;  // (0, 0) for a mesh without the set
+  std::vector<Vec4> color;                 // COLOR_0, (1, 1, 1, 1) for a mesh without
+  std::vector<Vec4> world_tangent;         // unit xyz, w = bitangent sign (mirroring folded in)
   // Per primitive (all instances, in instance then triangle order: the draw order).
   std::vector<uint32_t> vertices;    // 3 per primitive, counter-clockwise front faces
   std::vector<uint32_t> material;    // index into materials
   std::vector<Material> materials;
+  std::vector<MaterialTextures> material_textures;  // one per material
+  std::vector<std::shared_ptr<const Texture>> textures;  // keeps the slots' pointers alive
+  bool has_masked = false;  // some primitive's material is MASK
   // The camera's world-to-clip matrix in double: the clipper recomputes the
   // clip coordinates of the triangles it cuts from world_position with it,
   // since float clip coordinates of vertices 1e6 away are off by more than

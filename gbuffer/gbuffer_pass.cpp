@@ -55,8 +55,9 @@ GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera&
     raster::BusyScope busy(&clock);
     {
       raster::BusyScope walk(&walk_clock);
-      fragments.fetch_add(raster::rasterTile(frame, tile, gbuffer, settings.isa),
-                          std::memory_order_relaxed);
+      fragments.fetch_add(
+          raster::rasterTile(frame, tile, gbuffer, settings.isa, &geometry, &camera),
+          std::memory_order_relaxed);
     }
     raster::BusyScope resolve(&resolve_clock);
     raster::resolveTile(geometry, camera, raster::tileRect(grid, tile), gbuffer);

@@ -4,6 +4,7 @@
 
 #include "gbuffer/limits.h"
 #include "gbuffer/raster_kernel.h"
+#include "gbuffer/resolve.h"
 
 namespace tessera::raster {
 
@@ -138,6 +139,47 @@ uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, float* dep
   return fragments;
 }
 
+uint64_t rasterMaskedTriangle(const TriangleSetup& s, const TileRect& rect, float* depth,
+                              uint32_t* visibility, int width, const AlphaTest& alpha) {
+  const int x_begin = std::max(s.min_x, rect.x0), x_end = std::min(s.max_x + 1, rect.x1);
+  const int y_begin = std::max(s.min_y, rect.y0), y_end = std::min(s.max_y + 1, rect.y1);
+  if (x_begin >= x_end || y_begin >= y_end) return 0;
+  // As rasterTriangle, operation for operation, plus the alpha test after
+  // the depth test (the cheaper one first; the result is the same).
+  int64_t row_e[3], step_x[3], step_y[3];
+  const int64_t cx = int64_t(x_begin) * kSubpixelScale + kSubpixelScale / 2;
+  const int64_t cy = int64_t(y_begin) * kSubpixelScale + kSubpixelScale / 2;
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    const int64_t dx = int64_t(s.x[j]) - s.x[i], dy = int64_t(s.y[j]) - s.y[i];
+    row_e[i] = dx * (cy - s.y[i]) - dy * (cx - s.x[i]) + s.bias[i];
+    step_x[i] = -dy * kSubpixelScale;
+    step_y[i] = dx * kSubpixelScale;
+  }
+  uint64_t fragments = 0;
+  for (int y = y_begin; y < y_end; ++y) {
+    int64_t e0 = row_e[0], e1 = row_e[1], e2 = row_e[2];
+    const float dy = float(y) + 0.5f - s.y0f;
+    const size_t row = size_t(y) * size_t(width);
+    for (int x = x_begin; x < x_end; ++x) {
+      if ((e0 | e1 | e2) >= 0) {
+        ++fragments;
+        const float z = s.depth0 + s.depth_dx * (float(x) + 0.5f - s.x0f) + s.depth_dy * dy;
+        const size_t p = row + size_t(x);
+        if (z > depth[p] && alpha.passes(x, y)) {
+          depth[p] = z;
+          visibility[p] = s.visibility;
+        }
+      }
+      e0 += step_x[0];
+      e1 += step_x[1];
+      e2 += step_x[2];
+    }
+    for (int i = 0; i < 3; ++i) row_e[i] += step_y[i];
+  }
+  return fragments;
+}
+
 void clearTile(const TileRect& rect, GBuffer& gbuffer) {
   for (int y = rect.y0; y < rect.y1; ++y) {
     const size_t row = gbuffer.index(rect.x0, y), n = size_t(rect.x1 - rect.x0);
@@ -146,16 +188,42 @@ void clearTile(const TileRect& rect, GBuffer& gbuffer) {
   }
 }
 
-uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer, RasterIsa isa) {
+uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer, RasterIsa isa,
+                    const FrameGeometry* geometry, const FrameCamera* camera) {
   const TileRect rect = tileRect(frame.grid, tile);
   clearTile(rect, gbuffer);
   uint64_t fragments = 0;
+  float* const depth = gbuffer.depth.data();
+  uint32_t* const visibility = gbuffer.visibility.data();
+  if (geometry == nullptr || camera == nullptr || !geometry->has_masked) {
+    for (const ChunkBins& chunk : frame.chunks) {
+      const uint32_t first = chunk.tile_offsets[tile], last = chunk.tile_offsets[tile + 1];
+      if (first == last) continue;
+      fragments += rasterTrianglesKernel(isa, chunk.setups.data(), chunk.entries.data() + first,
+                                         last - first, rect, depth, visibility, gbuffer.width);
+    }
+    return fragments;
+  }
+  // Runs of unmasked triangles go to the kernel as they are; each masked one
+  // takes the alpha-tested walk, so draw order is kept.
+  AlphaTest alpha(*geometry, *camera);  // this task's own
   for (const ChunkBins& chunk : frame.chunks) {
     const uint32_t first = chunk.tile_offsets[tile], last = chunk.tile_offsets[tile + 1];
-    if (first == last) continue;
-    fragments += rasterTrianglesKernel(isa, chunk.setups.data(), chunk.entries.data() + first,
-                                       last - first, rect, gbuffer.depth.data(),
-                                       gbuffer.visibility.data(), gbuffer.width);
+    const uint32_t* entries = chunk.entries.data();
+    const TriangleSetup* setups = chunk.setups.data();
+    uint32_t k = first;
+    while (k < last) {
+      uint32_t run = k;
+      while (run < last && !alpha.masked(setups[entries[run]].visibility)) ++run;
+      if (run > k)
+        fragments += rasterTrianglesKernel(isa, setups, entries + k, run - k, rect, depth,
+                                           visibility, gbuffer.width);
+      for (k = run; k < last && alpha.masked(setups[entries[k]].visibility); ++k) {
+        const TriangleSetup& s = setups[entries[k]];
+        alpha.prepare(s.visibility);
+        fragments += rasterMaskedTriangle(s, rect, depth, visibility, gbuffer.width, alpha);
+      }
+    }
   }
   return fragments;
 }

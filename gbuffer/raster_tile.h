@@ -9,7 +9,14 @@
 #include "gbuffer/gbuffer.h"
 #include "gbuffer/raster_kernel.h"
 
+namespace tessera {
+struct FrameGeometry;
+struct FrameCamera;
+}  // namespace tessera
+
 namespace tessera::raster {
+
+class AlphaTest;
 
 // Pixel rectangle [x0, x1) x [y0, y1) of tile t.
 struct TileRect {
@@ -25,12 +32,23 @@ uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& g
 uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, float* depth,
                         uint32_t* visibility, int width);
 
+// The reference walk with the alpha test of a MASK material (resolve.h's
+// AlphaTest, prepared for this triangle): a covered sample that passes the
+// depth test is written only where base-colour alpha >= alphaCutoff.
+uint64_t rasterMaskedTriangle(const TriangleSetup& s, const TileRect& rect, float* depth,
+                              uint32_t* visibility, int width, const AlphaTest& alpha);
+
 // Sets rect's depth to -1 and visibility to kNoPrimitive.
 void clearTile(const TileRect& rect, GBuffer& gbuffer);
 
 // Clears tile t, then rasterizes every chunk's triangles binned to it, in
 // draw order, with the given walk; returns the samples inside triangles.
+// With the frame's geometry and camera, triangles of MASK materials take the
+// alpha-tested reference walk (runs of the others stay on the given kernel);
+// without them, or when the frame has no masked material, every triangle
+// takes the kernel.
 uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer,
-                    RasterIsa isa = bestRasterIsa());
+                    RasterIsa isa = bestRasterIsa(), const FrameGeometry* geometry = nullptr,
+                    const FrameCamera* camera = nullptr);
 
 }  // namespace tessera::raster

@@ -38,33 +38,6 @@ bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, c
   return true;
 }
 
-namespace {
-
-// What the resolve needs of one primitive, computed once per tile run and
-// kept in a small cache: many pixels in a row (and in the next row) share it.
-//
-// Moller-Trumbore's barycentrics for a ray o + t d and triangle p0 p1 p2
-// (e1 = p1 - p0, e2 = p2 - p0, tv = o - p0) are
-//   det = e1 . (d x e2) = d . (e2 x e1)
-//   b1  = tv . (d x e2) / det = d . (e2 x tv) / det
-//   b2  = d . (tv x e1) / det,
-// by the cyclic symmetry of the triple product. For a perspective camera o is
-// the eye for every pixel, so e2 x e1, e2 x tv and tv x e1 are per-primitive
-// constants and each pixel costs three dot products and a division (d need
-// not be unit: the ratios do not depend on its length). For an orthographic
-// camera d is the constant forward vector and o moves: det, d x e2 and
-// e1 x d are the constants, and b1 = tv . (d x e2) / det, b2 = tv . (e1 x d) / det.
-struct PrimitiveResolve {
-  uint32_t visibility = kNoPrimitive;
-  bool solvable = false;     // det != 0 and finite (for orthographic, the constant det)
-  DVec3 p0, p1, p2;
-  DVec3 det_v, b1_v, b2_v;   // perspective: dot with d; orthographic: dot with tv
-  double inv_det = 0.0;      // orthographic only
-  Vec3 n0, n1, n2;           // vertex normals
-  Vec3 face_normal;          // the fallback where the vertex normals cancel
-  const Material* material = nullptr;
-  Vec3 c0{0.0f}, c1{0.0f}, c2{0.0f};  // Gouraud colours of the drawn side
-};
 
 void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
                       bool gouraud, uint32_t vis, PrimitiveResolve& r) {
@@ -94,7 +67,46 @@ void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool pe
   r.n1 = g.world_normal[idx[1]];
   r.n2 = g.world_normal[idx[2]];
   r.face_normal = Vec3(glm::normalize(glm::cross(r.p1 - r.p0, r.p2 - r.p0)));
-  r.material = &g.materials[g.material[prim]];
+  const uint32_t mat = g.material[prim];
+  r.material = &g.materials[mat];
+  r.textures = &g.material_textures[mat];
+  r.colored = false;
+  if (!g.color.empty()) {
+    for (int k = 0; k < 3; ++k) {
+      r.color[k] = g.color[idx[k]];
+      r.colored = r.colored || r.color[k] != Vec4(1.0f);
+    }
+  }
+  r.shaded = r.textures->textured || r.colored;
+  if (!g.texcoord0.empty()) {
+    for (int k = 0; k < 3; ++k) {
+      r.uv[0][k] = g.texcoord0[idx[k]];
+      r.uv[1][k] = g.texcoord1[idx[k]];
+    }
+  }
+  r.has_tangents = !g.world_tangent.empty();
+  if (r.has_tangents) {
+    for (int k = 0; k < 3; ++k) r.tangent[k] = g.world_tangent[idx[k]];
+  }
+  if (r.textures->normal.texture && !r.has_tangents) {
+    // A scene built in code without tangents: the triangle's own dP/du,
+    // with glTF's handedness (see core/texture_tangents.cpp).
+    const uint8_t set = r.textures->normal.texcoord;
+    const Vec3 e1f = Vec3(e1), e2f = Vec3(e2);
+    const Vec2 d1 = r.uv[set][1] - r.uv[set][0], d2 = r.uv[set][2] - r.uv[set][0];
+    const float det = d1.x * d2.y - d2.x * d1.y;
+    Vec4 t(1.0f, 0.0f, 0.0f, 1.0f);
+    if (std::fabs(det) > 0.0f && std::isfinite(det)) {
+      const Vec3 tu = (e1f * d2.y - e2f * d1.y) / det;
+      const Vec3 tv = (e2f * d1.x - e1f * d2.x) / det;
+      const Vec3 fn = glm::cross(e1f, e2f);
+      const float len = glm::length(tu);
+      if (len > 0.0f && std::isfinite(len))
+        t = Vec4(tu / len, glm::dot(glm::cross(fn, tu), tv) > 0.0f ? -1.0f : 1.0f);
+    }
+    r.tangent[0] = r.tangent[1] = r.tangent[2] = t;
+    r.has_tangents = true;
+  }
   if (gouraud) {
     const std::vector<Vec3>& c = isBackFace(vis) ? g.vertex_colour_back : g.vertex_colour_front;
     r.c0 = c[idx[0]];
@@ -102,6 +114,8 @@ void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool pe
     r.c2 = c[idx[2]];
   }
 }
+
+namespace {
 
 // Clamps (b0, b1, b2) to the triangle as rayTriangleBarycentrics does.
 bool clampBarycentrics(double b1, double b2, DVec3& bary) {
@@ -118,6 +132,121 @@ bool clampBarycentrics(double b1, double b2, DVec3& bary) {
   }
   bary = DVec3(b0, b1, b2);
   return true;
+}
+
+// The image plane a pixel's ray goes through: pixel (x, y) is the point
+// (a, b) = ((2 (x + 1/2) / width - 1) hw, (1 - 2 (y + 1/2) / height) hh),
+// and one pixel step moves it by (da, db).
+struct ImagePlane {
+  DVec3 eye, f, r, u;
+  double da, db;
+  bool perspective;
+  explicit ImagePlane(const FrameCamera& c)
+      : eye(c.eye), f(c.forward), r(c.right), u(c.up), da(2.0 * c.half_width / c.width),
+        db(-2.0 * c.half_height / c.height),
+        perspective(c.camera.projection == ProjectionType::Perspective) {}
+  double a(const FrameCamera& c, int x) const { return (2.0 * (x + 0.5) / c.width - 1.0) * c.half_width; }
+  double b(const FrameCamera& c, int y) const { return (1.0 - 2.0 * (y + 0.5) / c.height) * c.half_height; }
+};
+
+// (b1, b2) of the ray through (a, b), not clamped: the plane's affine
+// coordinates, so neighbouring samples give exact derivatives.
+inline bool planeBarycentrics(const PrimitiveResolve& pr, const ImagePlane& ip, double a, double b,
+                              double& b1, double& b2) {
+  if (ip.perspective) {
+    const DVec3 d = ip.f + b * ip.u + a * ip.r;
+    const double det = glm::dot(d, pr.det_v);
+    if (det == 0.0 || !std::isfinite(det)) return false;
+    const double inv = 1.0 / det;
+    b1 = glm::dot(d, pr.b1_v) * inv;
+    b2 = glm::dot(d, pr.b2_v) * inv;
+    return true;
+  }
+  if (!pr.solvable) return false;
+  const DVec3 tv = ip.eye + b * ip.u + a * ip.r - pr.p0;
+  b1 = glm::dot(tv, pr.b1_v) * pr.inv_det;
+  b2 = glm::dot(tv, pr.b2_v) * pr.inv_det;
+  return true;
+}
+
+// Both texcoord sets at the sample (bary, clamped as the resolve uses it) and
+// their derivatives per pixel from the unclamped plane coordinates at the
+// sample and at (a + da, b) and (a, b + db). A neighbour whose ray misses the
+// plane (edge-on) gives zero derivatives: level 0.
+void uvFootprint(const PrimitiveResolve& pr, const ImagePlane& ip, double a, double b,
+                 const DVec3& bary, UvFootprint& fp) {
+  double b1 = 0, b2 = 0, b1x = 0, b2x = 0, b1y = 0, b2y = 0;
+  const bool ok = planeBarycentrics(pr, ip, a, b, b1, b2);
+  const bool okx = ok && planeBarycentrics(pr, ip, a + ip.da, b, b1x, b2x);
+  const bool oky = ok && planeBarycentrics(pr, ip, a, b + ip.db, b1y, b2y);
+  const float w0 = float(bary.x), w1 = float(bary.y), w2 = float(bary.z);
+  for (int s = 0; s < 2; ++s) {
+    const Vec2* uv = pr.uv[s];
+    fp.uv[s] = w0 * uv[0] + w1 * uv[1] + w2 * uv[2];
+    const Vec2 e1 = uv[1] - uv[0], e2 = uv[2] - uv[0];
+    fp.dx[s] = okx ? float(b1x - b1) * e1 + float(b2x - b2) * e2 : Vec2(0.0f);
+    fp.dy[s] = oky ? float(b1y - b1) * e1 + float(b2y - b2) * e2 : Vec2(0.0f);
+    if (!std::isfinite(fp.dx[s].x + fp.dx[s].y + fp.dy[s].x + fp.dy[s].y))
+      fp.dx[s] = fp.dy[s] = Vec2(0.0f);
+  }
+}
+
+inline Vec4 sampleAt(const TextureSlot& t, const UvFootprint& fp) {
+  return sampleSlot(t, fp.uv[t.texcoord], fp.dx[t.texcoord], fp.dy[t.texcoord]);
+}
+
+inline Vec4 vertexColor(const PrimitiveResolve& pr, const DVec3& bary) {
+  return float(bary.x) * pr.color[0] + float(bary.y) * pr.color[1] + float(bary.z) * pr.color[2];
+}
+
+// The per-pixel material of a textured or vertex-coloured primitive:
+// SCENES.md's metallic-roughness mapping redone with the sampled base colour
+// (sRGB decoded, x factor x COLOR_0), metallic (B) and roughness (G), the
+// emissive texture, and the normal map (tangent space, xy x scale).
+// n is the interpolated unit normal on the triangle's front side.
+struct Surface {
+  Vec3 ka, kd, ks, ke;
+  float shininess;
+};
+void texturedSurface(const PrimitiveResolve& pr, const UvFootprint& fp, const DVec3& bary, Vec3& n,
+                     Surface& out) {
+  const Material& m = *pr.material;
+  const MaterialTextures& t = *pr.textures;
+  Vec4 base = m.base_color;
+  if (t.base_color.texture) base *= sampleAt(t.base_color, fp);
+  if (pr.colored) base *= vertexColor(pr, bary);
+  float metallic = m.metallic, roughness = m.roughness;
+  if (t.metallic_roughness.texture) {
+    const Vec4 mr = sampleAt(t.metallic_roughness, fp);
+    roughness *= mr.g;
+    metallic *= mr.b;
+  }
+  const PhongCoefficients c = mapMetallicRoughness(Vec3(base), metallic, roughness);
+  const uint8_t fixed = m.phong_fixed;
+  out.ka = (fixed & kPhongAmbient) ? m.ambient : c.ka;
+  out.kd = (fixed & kPhongDiffuse) ? m.diffuse : c.kd;
+  out.ks = (fixed & kPhongSpecular) ? m.specular : c.ks;
+  out.shininess = (fixed & kPhongShininess) ? m.shininess : c.shininess;
+  out.ke = m.emission;
+  if (!(fixed & kPhongEmission) && t.emissive.texture) out.ke *= Vec3(sampleAt(t.emissive, fp));
+
+  if (t.normal.texture && pr.has_tangents) {
+    const Vec4 texel = sampleAt(t.normal, fp);
+    Vec3 tn = Vec3(texel) * 2.0f - 1.0f;
+    tn.x *= m.normal_scale;
+    tn.y *= m.normal_scale;
+    const Vec4 tw = float(bary.x) * pr.tangent[0] + float(bary.y) * pr.tangent[1] +
+                    float(bary.z) * pr.tangent[2];
+    Vec3 tangent = Vec3(tw) - n * glm::dot(n, Vec3(tw));  // Gram-Schmidt against n
+    const float len = glm::length(tangent);
+    if (len > 1e-12f && std::isfinite(len)) {
+      tangent /= len;
+      const Vec3 bitangent = glm::cross(n, tangent) * (tw.w < 0.0f ? -1.0f : 1.0f);
+      const Vec3 perturbed = tangent * tn.x + bitangent * tn.y + n * tn.z;
+      const float plen = glm::length(perturbed);
+      if (plen > 0.0f && std::isfinite(plen)) n = perturbed / plen;
+    }
+  }
 }
 
 constexpr size_t kPrimitiveCacheSize = 64;  // a tile row's worth of tiny triangles
@@ -194,6 +323,7 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   const uint32_t* const visibility = gb.visibility.data();
   PrimitiveResolve cache[kPrimitiveCacheSize];
   const DVec3 eye(camera.eye), f(camera.forward), r(camera.right), u(camera.up);
+  const ImagePlane image_plane(camera);
   const Vec3 zero(0.0f);
   for (int y = rect.y0; y < rect.y1; ++y) {
     // primaryRay's screen-to-view mapping, split into its row and column parts.
@@ -245,6 +375,13 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
         } else {  // opposite vertex normals cancel: fall back to the face normal
           n = pr.face_normal;
         }
+        const Material& m = *pr.material;
+        Surface surface{m.ambient, m.diffuse, m.specular, m.emission, m.shininess};
+        if (pr.shaded) {
+          UvFootprint fp;
+          uvFootprint(pr, image_plane, a, b, bary, fp);
+          texturedSurface(pr, fp, bary, n, surface);
+        }
         if (isBackFace(vis)) n = -n;  // two-sided lighting: face the viewer
 
         out.px[p] = pos.x;
@@ -254,12 +391,11 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
         out.ny[p] = n.y;
         out.nz[p] = n.z;
         out.view_depth[p] = camera.viewDepth(pos);
-        const Material& m = *pr.material;
-        put3(out.ka, p, m.ambient);
-        put3(out.kd, p, m.diffuse);
-        put3(out.ks, p, m.specular);
-        put3(out.ke, p, m.emission);
-        out.shininess[p] = m.shininess;
+        put3(out.ka, p, surface.ka);
+        put3(out.kd, p, surface.kd);
+        put3(out.ks, p, surface.ks);
+        put3(out.ke, p, surface.ke);
+        out.shininess[p] = surface.shininess;
         if (gouraud) {
           put3(out.gouraud, p,
                float(bary.x) * pr.c0 + float(bary.y) * pr.c1 + float(bary.z) * pr.c2);
@@ -272,6 +408,38 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
 #if defined(__SSE2__)
   _mm_sfence();  // the streamed stores are visible before the task completes
 #endif
+}
+
+}  // namespace tessera::raster
+
+namespace tessera::raster {
+
+AlphaTest::AlphaTest(const FrameGeometry& geometry, const FrameCamera& camera)
+    : geometry_(&geometry),
+      camera_(&camera),
+      perspective_(camera.camera.projection == ProjectionType::Perspective) {}
+
+void AlphaTest::prepare(uint32_t visibility) {
+  if (primitive_.visibility != visibility)
+    preparePrimitive(*geometry_, *camera_, perspective_, false, visibility, primitive_);
+}
+
+bool AlphaTest::passes(int x, int y) const {
+  const PrimitiveResolve& pr = primitive_;
+  const ImagePlane ip(*camera_);
+  const double a = ip.a(*camera_, x), b = ip.b(*camera_, y);
+  double b1 = 1.0 / 3.0, b2 = 1.0 / 3.0;
+  DVec3 bary(1.0 / 3.0);
+  if (planeBarycentrics(pr, ip, a, b, b1, b2)) clampBarycentrics(b1, b2, bary);
+  const Material& m = *pr.material;
+  float alpha = m.base_color.a;
+  if (pr.textures->base_color.texture) {
+    UvFootprint fp;
+    uvFootprint(pr, ip, a, b, bary, fp);
+    alpha *= sampleAt(pr.textures->base_color, fp).a;
+  }
+  if (pr.colored) alpha *= vertexColor(pr, bary).a;
+  return alpha >= m.alpha_cutoff;
 }
 
 }  // namespace tessera::raster

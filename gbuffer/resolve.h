@@ -5,6 +5,18 @@
 // primary ray with the primitive's world-space triangle, in double. That is
 // exact for perspective and orthographic cameras alike, and independent of
 // how the clipper cut the triangle.
+//
+// Textured materials: texture coordinates are interpolated with those
+// barycentrics, and their screen-space derivatives (for mip selection) come
+// analytically from the same ray-plane intersection at the neighbouring
+// pixel centres (x + 1, y) and (x, y + 1) -- no quads, no finite differences
+// between pixels of different triangles. Sampling goes through the
+// material's TextureSlots (plain pointers resolved once per frame).
+//
+// Alpha-masked materials (alphaMode MASK) are tested per fragment in the
+// raster walk, before the depth write, with AlphaTest below: the same
+// barycentrics and footprint as the resolve, so the cut-out a pixel shows is
+// the one its depth has.
 #pragma once
 
 #include "core/frame_camera.h"
@@ -27,5 +39,67 @@ bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, c
 // about 1e-12 relative for any triangle that is not edge-on to the ray.
 void resolveTile(const FrameGeometry& geometry, const FrameCamera& camera, const TileRect& rect,
                  GBuffer& gbuffer);
+
+// What the resolve needs of one primitive, computed once per tile run and
+// kept in a small cache: many pixels in a row (and in the next row) share it.
+//
+// Moller-Trumbore's barycentrics for a ray o + t d and triangle p0 p1 p2
+// (e1 = p1 - p0, e2 = p2 - p0, tv = o - p0) are
+//   det = e1 . (d x e2) = d . (e2 x e1)
+//   b1  = tv . (d x e2) / det = d . (e2 x tv) / det
+//   b2  = d . (tv x e1) / det,
+// by the cyclic symmetry of the triple product. For a perspective camera o is
+// the eye for every pixel, so e2 x e1, e2 x tv and tv x e1 are per-primitive
+// constants and each pixel costs three dot products and a division (d need
+// not be unit: the ratios do not depend on its length). For an orthographic
+// camera d is the constant forward vector and o moves: det, d x e2 and
+// e1 x d are the constants, and b1 = tv . (d x e2) / det, b2 = tv . (e1 x d) / det.
+struct PrimitiveResolve {
+  uint32_t visibility = kNoPrimitive;
+  bool solvable = false;     // det != 0 and finite (for orthographic, the constant det)
+  DVec3 p0, p1, p2;
+  DVec3 det_v, b1_v, b2_v;   // perspective: dot with d; orthographic: dot with tv
+  double inv_det = 0.0;      // orthographic only
+  Vec3 n0, n1, n2;           // vertex normals
+  Vec3 face_normal;          // the fallback where the vertex normals cancel
+  const Material* material = nullptr;
+  Vec3 c0{0.0f}, c1{0.0f}, c2{0.0f};  // Gouraud colours of the drawn side
+  // Textures and vertex colours (frame_geometry's MaterialTextures).
+  const MaterialTextures* textures = nullptr;
+  bool colored = false;       // some vertex colour is not white
+  bool shaded = false;        // textured or colored: the coefficients vary per pixel
+  bool has_tangents = false;
+  Vec2 uv[2][3];              // TEXCOORD_0 and _1 of the three vertices
+  Vec4 color[3];              // COLOR_0
+  Vec4 tangent[3];            // world tangents
+};
+
+
+void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
+                      bool gouraud, uint32_t vis, PrimitiveResolve& r);
+
+// Texture coordinates of both sets at a sample and their derivatives per
+// pixel step in x and y.
+struct UvFootprint {
+  Vec2 uv[2], dx[2], dy[2];
+};
+
+// The alpha test of alphaMode MASK materials: base-colour alpha (factor x
+// texture x COLOR_0) at the pixel's sample against alphaCutoff.
+class AlphaTest {
+ public:
+  AlphaTest(const FrameGeometry& geometry, const FrameCamera& camera);
+  bool masked(uint32_t visibility) const {
+    return geometry_->material_textures[geometry_->material[primitiveOf(visibility)]].masked;
+  }
+  void prepare(uint32_t visibility);  // the triangle the next passes() calls test
+  bool passes(int x, int y) const;
+
+ private:
+  const FrameGeometry* geometry_;
+  const FrameCamera* camera_;
+  bool perspective_;
+  PrimitiveResolve primitive_;
+};
 
 }  // namespace tessera::raster

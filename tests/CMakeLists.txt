@@ -14,8 +14,10 @@ add_executable(tessera_tests
   test_raster_coverage.cpp
   test_raster_kernels.cpp
   test_render_closed_form.cpp
+  test_sample_models.cpp
   test_shade_tile.cpp
   test_shading_variants.cpp
+  test_textures.cpp
 )
 target_link_libraries(tessera_tests PRIVATE tessera::tessera GTest::gtest GTest::gtest_main
                       OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json tessera_warnings)

@@ -656,7 +656,7 @@ TEST_F(GltfLoader, PrimitivesWithoutMaterialShareOneDefault) {
   EXPECT_NEAR(fallback.shininess, 1.0f, 1e-6f);
 }
 
-TEST_F(GltfLoader, TexturesAreIgnoredWithOneWarning) {
+TEST_F(GltfLoader, TexturesWhoseImagesDoNotDecodeAreRefused) {
   GltfBuilder b;
   const int pos = b.addVec3(kTriangle);
   const std::string more =
@@ -665,10 +665,13 @@ TEST_F(GltfLoader, TexturesAreIgnoredWithOneWarning) {
       R"("textures":[{"source":0},{"source":1}],)"
       R"("materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}},)"
       R"("emissiveTexture":{"index":1}}])";
-  const LoadedScene loaded =
-      loadOk("tex.gltf", b.json(oneMeshScene(primitive(pos, -1, R"(,"material":0)"), more)));
-  EXPECT_EQ(loaded.scene.triangleCount(), 1u);
-  EXPECT_EQ(countWarnings(loaded, "textures are not supported yet"), 1u);
+  // The images are PNG signatures with nothing after them.
+  Expected<LoadedScene> loaded = loadGltf(
+      write("tex.gltf", b.json(oneMeshScene(primitive(pos, -1, R"(,"material":0)"), more))));
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.error().kind, ErrorKind::Scene);
+  EXPECT_NE(loaded.error().message.find("tex.gltf: images[0]"), std::string::npos)
+      << loaded.error().message;
 }
 
 // ---------------------------------------------------------------- lights

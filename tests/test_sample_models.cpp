@@ -1,0 +1,168 @@
+// Every sample model in ../shared/assets loads without warnings beyond the
+// documented ones and renders a G-buffer that holds together: some coverage,
+// finite attributes, unit normals, the textures decoded. Skipped, with the
+// reason printed, when ../shared is absent (a fresh clone).
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/gltf_loader.h"
+#include "core/render.h"
+
+namespace tessera {
+namespace {
+
+namespace fs = std::filesystem;
+
+#ifndef TESSERA_SHARED_DIR
+#define TESSERA_SHARED_DIR ""
+#endif
+
+struct Model {
+  const char* path;
+  size_t textures;  // decoded textures (image x colour space) expected
+  bool lights;      // the file has its own lights (else the default rig, with its warning)
+};
+
+// The one loader warning a sample model may give, and why: LightsPunctualLamp
+// has a BLEND material (its glass), drawn opaque.
+bool documentedLoaderWarning(const std::string& w) { return w.find("alphaMode BLEND") != std::string::npos; }
+
+const Model kModels[] = {
+    {"DamagedHelmet/DamagedHelmet.glb", 4, false},  // base, metal-rough, emissive, normal (occlusion unused)
+    {"Duck/Duck.gltf", 1, false},
+    {"Suzanne/Suzanne.gltf", 2, false},
+    {"Cameras/Cameras.gltf", 0, false},
+    {"LightsPunctualLamp/LightsPunctualLamp.gltf", 0, true},  // count checked >= 1 below
+    {"GdxSpotLightTest/spotLightTest.gltf", 0, true},
+};
+
+class SampleModels : public ::testing::TestWithParam<Model> {
+ protected:
+  void SetUp() override {
+    const fs::path shared(TESSERA_SHARED_DIR);
+    if (shared.empty() || !fs::is_directory(shared / "assets"))
+      GTEST_SKIP() << "../shared/assets is absent (TESSERA_SHARED_DIR=" << TESSERA_SHARED_DIR
+                   << "): the sample-model tests need it";
+    path_ = shared / "assets" / GetParam().path;
+  }
+  fs::path path_;
+};
+
+TEST_P(SampleModels, LoadsAndRendersAConsistentGBuffer) {
+  Expected<LoadedScene> loaded = loadGltf(path_);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  for (const std::string& w : loaded->warnings)
+    EXPECT_TRUE(documentedLoaderWarning(w)) << "unexpected warning: " << w;
+  const Scene& scene = loaded->scene;
+  if (std::string(GetParam().path).find("Lamp") != std::string::npos) {
+    EXPECT_GE(scene.textures.size(), 4u);
+  } else {
+    EXPECT_EQ(scene.textures.size(), GetParam().textures);
+  }
+  EXPECT_EQ(!scene.lights.empty(), GetParam().lights);
+
+  RenderSettings settings;
+  settings.width = 160;
+  settings.height = 120;
+  settings.threads = 2;
+  Expected<Frame> frame = render(scene, settings);
+  ASSERT_TRUE(frame.ok()) << frame.error().message;
+  for (const std::string& w : frame->warnings)
+    EXPECT_TRUE(w.find("default light rig") != std::string::npos && !GetParam().lights)
+        << "unexpected warning: " << w;
+
+  const GBuffer& gb = frame->gbuffer;
+  const RgbaImage& image = *frame->image(ShadingVariant::Phong);
+  size_t covered = 0;
+  for (int y = 0; y < gb.height; ++y) {
+    for (int x = 0; x < gb.width; ++x) {
+      const size_t p = gb.index(x, y);
+      ASSERT_TRUE(std::isfinite(image.r[p]) && std::isfinite(image.g[p]) &&
+                  std::isfinite(image.b[p]))
+          << x << "," << y;
+      if (!isCovered(gb.visibility[p])) continue;
+      ++covered;
+      const Vec3 n = gb.normal.get(p);
+      ASSERT_NEAR(glm::length(n), 1.0f, 1e-4f) << x << "," << y;
+      for (const Plane3* plane : {&gb.position, &gb.ka, &gb.kd, &gb.ks, &gb.ke}) {
+        const Vec3 v = plane->get(p);
+        ASSERT_TRUE(isFinite(v)) << x << "," << y;
+      }
+      for (const Plane3* plane : {&gb.ka, &gb.kd, &gb.ks, &gb.ke})
+        ASSERT_GE(std::fmin(plane->get(p).x, std::fmin(plane->get(p).y, plane->get(p).z)), 0.0f);
+      ASSERT_TRUE(std::isfinite(gb.shininess[p]) && gb.shininess[p] >= 0.0f);
+      ASSERT_TRUE(std::isfinite(gb.view_depth[p]) && gb.view_depth[p] > 0.0f);
+    }
+  }
+  // Every model is framed by its camera or the default framing: it is seen.
+  EXPECT_GT(covered, gb.pixelCount() / 50) << "covered " << covered;
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedAssets, SampleModels, ::testing::ValuesIn(kModels),
+                         [](const ::testing::TestParamInfo<Model>& param) {
+                           std::string name = fs::path(param.param.path).stem().string();
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+TEST(SampleCameras, CamerasModelKeepsBothCamerasForSelection) {
+  const fs::path file = fs::path(TESSERA_SHARED_DIR) / "assets/Cameras/Cameras.gltf";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " is absent";
+  Expected<LoadedScene> loaded = loadGltf(file);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  const Scene& scene = loaded->scene;
+  ASSERT_EQ(scene.cameras.size(), 2u);
+  Expected<Camera> first = selectCamera(scene, "0");
+  Expected<Camera> second = selectCamera(scene, "1");
+  ASSERT_TRUE(first && second);
+  EXPECT_NE(first->projection, second->projection);
+  Expected<Camera> none = selectCamera(scene, "nope");
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.error().kind, ErrorKind::Usage);
+  for (const Camera& c : scene.cameras) {
+    Expected<Camera> by_name = selectCamera(scene, c.name);
+    ASSERT_TRUE(by_name.ok()) << c.name;
+  }
+  // Both render.
+  for (const char* which : {"0", "1"}) {
+    Scene s = scene;
+    s.camera = *selectCamera(scene, which);
+    RenderSettings settings;
+    settings.width = 64;
+    settings.threads = 2;
+    Expected<Frame> frame = render(s, settings);
+    ASSERT_TRUE(frame.ok()) << frame.error().message;
+    size_t covered = 0;
+    for (size_t p = 0; p < frame->gbuffer.pixelCount(); ++p)
+      covered += isCovered(frame->gbuffer.visibility[p]);
+    EXPECT_GT(covered, 0u) << which;
+  }
+}
+
+TEST(DefaultCamera, FovAndLookFromLookAtOverrideTheFraming) {
+  const fs::path file = fs::path(TESSERA_SHARED_DIR) / "assets/Suzanne/Suzanne.gltf";
+  if (!fs::exists(file)) GTEST_SKIP() << file << " is absent";
+  Expected<LoadedScene> loaded = loadGltf(file);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  RenderSettings settings;
+  settings.width = 64;
+  settings.height = 64;
+  settings.threads = 2;
+  settings.look_from = Vec3(5, 0, 0);
+  settings.look_at = Vec3(0, 0, 0);
+  settings.fov = 0.5f;
+  Expected<Frame> frame = render(loaded->scene, settings);
+  ASSERT_TRUE(frame.ok()) << frame.error().message;
+  EXPECT_NEAR(frame->camera.eye.x, 5.0f, 1e-5f);
+  EXPECT_NEAR(frame->camera.forward.x, -1.0f, 1e-5f);
+  EXPECT_NEAR(frame->camera.camera.yfov, 0.5f, 1e-6f);
+  EXPECT_NEAR(frame->camera.up.y, 1.0f, 1e-5f);
+}
+
+}  // namespace
+}  // namespace tessera
