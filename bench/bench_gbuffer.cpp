@@ -14,9 +14,11 @@
 // during which only one of the two threads had work (gbuffer/pass_clock.h);
 // cpu_ms is the pass's thread CPU time summed over both threads, which stays
 // meaningful when other processes share the cores (wall time does not).
-// Variants: FreshGBuffer allocates (and first touches) the 182 MB G-buffer
-// every frame, as a one-frame CLI run does; Reference uses the per-pixel
-// reference walk instead of the SIMD kernel.
+// Frames reuse one GBufferPass (its bin arena) and one G-buffer. Variants:
+// FreshGBuffer allocates (and first touches) the 182 MB G-buffer every
+// frame, as a one-frame CLI run does; FreshBins bins into a fresh arena every
+// frame (renderGBuffer); Reference uses the per-pixel reference walk instead
+// of the SIMD kernel. bin_cpu_ms is binning's share of cpu_ms.
 //
 //   build/bench/tessera_bench_gbuffer --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <cmath>
@@ -142,31 +144,37 @@ Scene largeOverdraw() {
   return s;
 }
 
-void runGBuffer(benchmark::State& state, const Scene& scene, bool fresh_gbuffer,
+// How a frame gets its G-buffer and its bin arena.
+enum class Reuse { Both, FreshGBuffer, FreshBins };
+
+void runGBuffer(benchmark::State& state, const Scene& scene, Reuse reuse,
                 raster::RasterIsa isa = raster::bestRasterIsa()) {
   tbb::task_arena arena(kThreads);
   const FrameCamera camera = makeFrameCamera(*scene.camera, kWidth, kHeight);
   RasterSettings settings;
   settings.isa = isa;
   GBuffer gbuffer;
+  GBufferPass pass;  // keeps its bin arena from frame to frame
   GBufferPassStats last;
-  arena.execute([&] {  // warm-up: the G-buffer exists before the first timed frame
+  arena.execute([&] {  // warm-up: the G-buffer and the bins exist before the first timed frame
     Expected<FrameGeometry> geometry = buildFrameGeometry(scene, camera);
-    renderGBuffer(*geometry, camera, settings, gbuffer);
+    pass.render(*geometry, camera, settings, gbuffer);
   });
   double vertex_ms = 0, alloc_ms = 0, bin_ms = 0, raster_ms = 0, single = 0, cpu_ms = 0;
-  double walk_ms = 0, resolve_ms = 0;
+  double walk_ms = 0, resolve_ms = 0, bin_cpu_ms = 0;
   for (auto _ : state) {
-    if (fresh_gbuffer) gbuffer = GBuffer{};  // a new frame's G-buffer, first touched again
+    if (reuse == Reuse::FreshGBuffer) gbuffer = GBuffer{};  // first touched again
     arena.execute([&] {
       const auto t0 = std::chrono::steady_clock::now();
       Expected<FrameGeometry> geometry = buildFrameGeometry(scene, camera);
       vertex_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                        .count();
-      last = renderGBuffer(*geometry, camera, settings, gbuffer);
+      last = reuse == Reuse::FreshBins ? renderGBuffer(*geometry, camera, settings, gbuffer)
+                                       : pass.render(*geometry, camera, settings, gbuffer);
     });
     alloc_ms += last.allocate_ms;
     bin_ms += last.bin_ms;
+    bin_cpu_ms += last.bin_cpu_ms;
     raster_ms += last.raster_ms;
     single += last.singleThreadFraction(kThreads);
     cpu_ms += last.cpu_ms;
@@ -183,6 +191,7 @@ void runGBuffer(benchmark::State& state, const Scene& scene, bool fresh_gbuffer,
   state.counters["vertex_ms"] = vertex_ms / n;
   state.counters["alloc_ms"] = alloc_ms / n;
   state.counters["bin_ms"] = bin_ms / n;
+  state.counters["bin_cpu_ms"] = bin_cpu_ms / n;
   state.counters["raster_ms"] = raster_ms / n;
   state.counters["single_thread"] = single / n;
   state.counters["cpu_ms"] = cpu_ms / n;
@@ -193,28 +202,33 @@ void runGBuffer(benchmark::State& state, const Scene& scene, bool fresh_gbuffer,
 
 void BM_GBuffer_TinyTriangles1M(benchmark::State& state) {
   static const Scene scene = tinyTriangles();
-  runGBuffer(state, scene, false);
+  runGBuffer(state, scene, Reuse::Both);
 }
 void BM_GBuffer_SphereField250k(benchmark::State& state) {
   static const Scene scene = sphereField(20, 56);  // 400 x 56 x 28 x 2 = 250,880 triangles
-  runGBuffer(state, scene, false);
+  runGBuffer(state, scene, Reuse::Both);
 }
 void BM_GBuffer_SphereField250kFreshGBuffer(benchmark::State& state) {
   static const Scene scene = sphereField(20, 56);
-  runGBuffer(state, scene, true);
+  runGBuffer(state, scene, Reuse::FreshGBuffer);
+}
+void BM_GBuffer_SphereField250kFreshBins(benchmark::State& state) {
+  static const Scene scene = sphereField(20, 56);
+  runGBuffer(state, scene, Reuse::FreshBins);
 }
 void BM_GBuffer_SphereField250kReference(benchmark::State& state) {
   static const Scene scene = sphereField(20, 56);
-  runGBuffer(state, scene, false, raster::RasterIsa::Reference);
+  runGBuffer(state, scene, Reuse::Both, raster::RasterIsa::Reference);
 }
 void BM_GBuffer_LargeOverdraw1k(benchmark::State& state) {
   static const Scene scene = largeOverdraw();
-  runGBuffer(state, scene, false);
+  runGBuffer(state, scene, Reuse::Both);
 }
 
 BENCHMARK(BM_GBuffer_TinyTriangles1M)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_SphereField250k)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_SphereField250kFreshGBuffer)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GBuffer_SphereField250kFreshBins)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_SphereField250kReference)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_LargeOverdraw1k)->Unit(benchmark::kMillisecond)->UseRealTime();
 

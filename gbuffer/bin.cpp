@@ -5,6 +5,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/check.h"
 #include "gbuffer/clip.h"
 #include "gbuffer/limits.h"
 #include "gbuffer/pass_clock.h"
@@ -31,43 +32,87 @@ bool isFiniteClip(const Vec4& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
 }
 
-// Clips, sets up and bins one chunk of primitives.
+// n / tile_size for pixel coordinates 0 <= n < 2^16 by a multiply: with
+// m = ceil(2^32 / d), n m / 2^32 exceeds n / d by less than n / 2^32 < 1 / d,
+// too little to reach the next integer, so the floor is exact.
+struct TileDivider {
+  uint64_t m;
+  explicit TileDivider(int d) : m(((uint64_t(1) << 32) + uint64_t(d) - 1) / uint64_t(d)) {}
+  uint32_t operator()(int32_t n) const { return uint32_t((uint64_t(uint32_t(n)) * m) >> 32); }
+};
+static_assert(kMaxImageSide <= (1 << 16));
+
+// The tiles a set-up triangle's pixel box touches.
+struct TileSpan {
+  uint32_t x0, y0, x1, y1;  // inclusive
+};
+inline TileSpan tileSpan(const TriangleSetup& s, const TileDivider& div) {
+  return TileSpan{div(s.min_x), div(s.min_y), div(s.max_x), div(s.max_y)};
+}
+
+// Clips, sets up and bins one chunk of primitives, in two passes over it
+// (llvmpipe bins into linked command blocks; a chunk here is a CSR matrix):
+// set up every triangle and count its tiles, then place each setup's index
+// in its tiles' lists. Counting first means no (tile, setup) pair array and
+// no sort: the writes go straight to their final place, in draw order.
 void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& planes,
-              size_t first, size_t last, ChunkBins& bins, BinStats& stats,
-              std::vector<uint32_t>& entry_tiles) {
-  // Most triangles are one setup in one or two tiles: reserving that much
-  // spares the regrowth copies (and their fresh pages) of push_back.
-  entry_tiles.clear();
-  entry_tiles.reserve(2 * (last - first));
-  std::vector<uint32_t> entry_setups;
-  entry_setups.reserve(2 * (last - first));
+              const TileDivider& div, size_t first, size_t last, ChunkBins& bins,
+              BinStats& stats) {
+  const float gx = planes.planes[2].w, gy = planes.planes[4].w;
+  const size_t tiles = size_t(grid.tileCount());
+  const uint32_t tiles_x = uint32_t(grid.tiles_x);
+  bins.setups.clear();  // keeps its capacity: a reused frame allocates nothing here
   bins.setups.reserve(last - first);
+  // count[t] of tile t lives in tile_offsets[t + 2]: after the prefix sum
+  // tile_offsets[t + 1] is where tile t starts, the write cursor of pass 2,
+  // which leaves it where tile t ends, i.e. where tile t + 1 starts.
+  bins.tile_offsets.assign(tiles + 2, 0);
+  uint32_t* const count = bins.tile_offsets.data() + 2;
+  size_t entry_count = 0;
+
+  // Pass 1: clip, set up, count.
   for (size_t prim = first; prim < last; ++prim) {
-    ++stats.triangles_in;
     const uint32_t* idx = &g.vertices[3 * prim];
     const Vec4 tri[3] = {g.clip[idx[0]], g.clip[idx[1]], g.clip[idx[2]]};
     if (!isFiniteClip(tri[0]) || !isFiniteClip(tri[1]) || !isFiniteClip(tri[2])) {
       ++stats.triangles_invalid;
       continue;
     }
-    const unsigned c0 = outcode(planes, tri[0]), c1 = outcode(planes, tri[1]),
-                   c2 = outcode(planes, tri[2]);
+    const unsigned c0 = imageOutcode(gx, gy, tri[0]), c1 = imageOutcode(gx, gy, tri[1]),
+                   c2 = imageOutcode(gx, gy, tri[2]);
     if (c0 & c1 & c2) {  // all outside one plane
       ++stats.triangles_outside;
       continue;
     }
-    Vec4 poly[kMaxClippedVertices];
-    int n = 3;
-    if (c0 | c1 | c2) {
-      ++stats.triangles_clipped;
-      glm::dvec4 exact[3];
-      for (int k = 0; k < 3; ++k)
-        exact[k] = g.world_to_clip * glm::dvec4(glm::dvec3(g.world_position[idx[k]]), 1.0);
-      n = clipTriangle(planes, exact, poly);
-    } else {
-      std::copy(tri, tri + 3, poly);
-    }
     const bool cull = !g.materials[g.material[prim]].double_sided;
+    if ((c0 | c1 | c2) == 0) {  // the common case: inside every plane, one setup
+      TriangleSetup s;
+      const SetupResult r = setupTriangle(tri, grid.width, grid.height, cull, uint32_t(prim), s);
+      if (r != SetupResult::Ok) {
+        ++(r == SetupResult::BackFaceCulled ? stats.triangles_culled
+           : r == SetupResult::Degenerate   ? stats.triangles_degenerate
+                                            : stats.triangles_outside);
+        continue;
+      }
+      ++stats.triangles_drawn;
+      bins.setups.push_back(s);
+      const TileSpan span = tileSpan(s, div);
+      if (span.x0 == span.x1 && span.y0 == span.y1) {  // most triangles: one tile
+        ++count[span.y0 * tiles_x + span.x0];
+        ++entry_count;
+        continue;
+      }
+      for (uint32_t ty = span.y0; ty <= span.y1; ++ty)
+        for (uint32_t tx = span.x0; tx <= span.x1; ++tx) ++count[ty * tiles_x + tx];
+      entry_count += size_t(span.y1 - span.y0 + 1) * (span.x1 - span.x0 + 1);
+      continue;
+    }
+    ++stats.triangles_clipped;
+    glm::dvec4 exact[3];
+    for (int k = 0; k < 3; ++k)
+      exact[k] = g.world_to_clip * glm::dvec4(glm::dvec3(g.world_position[idx[k]]), 1.0);
+    Vec4 poly[kMaxClippedVertices];
+    const int n = clipTriangle(planes, exact, poly);
     SetupResult last_result = SetupResult::Empty;
     bool drawn = false;
     for (int k = 1; k + 1 < n; ++k) {  // fan triangulation of the clipped polygon
@@ -76,16 +121,11 @@ void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& pl
       last_result = setupTriangle(fan, grid.width, grid.height, cull, uint32_t(prim), s);
       if (last_result != SetupResult::Ok) continue;
       drawn = true;
-      const uint32_t setup_index = uint32_t(bins.setups.size());
       bins.setups.push_back(s);
-      const int tx0 = s.min_x / grid.tile_size, tx1 = s.max_x / grid.tile_size;
-      const int ty0 = s.min_y / grid.tile_size, ty1 = s.max_y / grid.tile_size;
-      for (int ty = ty0; ty <= ty1; ++ty) {
-        for (int tx = tx0; tx <= tx1; ++tx) {
-          entry_tiles.push_back(uint32_t(ty * grid.tiles_x + tx));
-          entry_setups.push_back(setup_index);
-        }
-      }
+      const TileSpan span = tileSpan(s, div);
+      for (uint32_t ty = span.y0; ty <= span.y1; ++ty)
+        for (uint32_t tx = span.x0; tx <= span.x1; ++tx) ++count[ty * tiles_x + tx];
+      entry_count += size_t(span.y1 - span.y0 + 1) * (span.x1 - span.x0 + 1);
     }
     if (drawn) {
       ++stats.triangles_drawn;
@@ -97,41 +137,54 @@ void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& pl
       ++stats.triangles_outside;
     }
   }
-  // Counting sort by tile, stable, so each tile keeps the draw order.
-  const size_t tiles = size_t(grid.tileCount());
-  bins.tile_offsets.assign(tiles + 1, 0);
-  for (uint32_t t : entry_tiles) ++bins.tile_offsets[t + 1];
-  for (size_t t = 0; t < tiles; ++t) bins.tile_offsets[t + 1] += bins.tile_offsets[t];
-  bins.entries.resize(entry_tiles.size());
-  std::vector<uint32_t> cursor(bins.tile_offsets.begin(), bins.tile_offsets.end() - 1);
-  for (size_t e = 0; e < entry_tiles.size(); ++e) {
-    bins.entries[cursor[entry_tiles[e]]++] = entry_setups[e];
+  stats.triangles_in += last - first;
+
+  // Prefix sum: tile_offsets[t + 1] = the start of tile t (tile_offsets[1] = 0).
+  uint32_t* const offsets = bins.tile_offsets.data();
+  for (size_t t = 1; t <= tiles; ++t) offsets[t + 1] += offsets[t];
+
+  // Pass 2: each setup's index into its tiles' lists, in draw order.
+  bins.entries.resize(entry_count);  // no-op on a reused frame of the same size
+  uint32_t* const entries = bins.entries.data();
+  uint32_t* const cursor = offsets + 1;
+  const uint32_t setup_count = uint32_t(bins.setups.size());
+  const TriangleSetup* const setups = bins.setups.data();
+  for (uint32_t i = 0; i < setup_count; ++i) {
+    const TileSpan span = tileSpan(setups[i], div);
+    for (uint32_t ty = span.y0; ty <= span.y1; ++ty)
+      for (uint32_t tx = span.x0; tx <= span.x1; ++tx) entries[cursor[ty * tiles_x + tx]++] = i;
   }
 }
 
 }  // namespace
 
-BinnedFrame binTriangles(const FrameGeometry& geometry, const TileGrid& grid, PassClock* clock) {
-  BinnedFrame frame;
-  frame.grid = grid;
+void binTriangles(const FrameGeometry& geometry, const TileGrid& grid, BinnedFrame& frame,
+                  PassClock* clock) {
   const size_t prims = geometry.primitiveCount();
   const size_t chunk_count = (prims + kTrianglesPerChunk - 1) / kTrianglesPerChunk;
-  std::vector<BinStats> chunk_stats;
   const ClipPlanes planes = ClipPlanes::forImage(grid.width, grid.height);
+  TESSERA_CHECK_OP(grid.tile_size, <, 1 << 16);  // TileDivider's exactness
+  const TileDivider div(grid.tile_size);
   {
     BusyScope serial(clock);
-    frame.chunks.resize(chunk_count);
-    chunk_stats.resize(chunk_count);
+    frame.grid = grid;
+    frame.stats = BinStats{};
+    frame.chunks.resize(chunk_count);  // existing chunks keep their arrays
+    frame.chunk_stats.assign(chunk_count, BinStats{});
   }
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
     BusyScope busy(clock);
-    std::vector<uint32_t> scratch;
     const size_t first = c * kTrianglesPerChunk;
     const size_t last = std::min(prims, first + kTrianglesPerChunk);
-    binChunk(geometry, grid, planes, first, last, frame.chunks[c], chunk_stats[c], scratch);
+    binChunk(geometry, grid, planes, div, first, last, frame.chunks[c], frame.chunk_stats[c]);
   });
   BusyScope serial(clock);
-  for (const BinStats& s : chunk_stats) frame.stats.add(s);
+  for (const BinStats& s : frame.chunk_stats) frame.stats.add(s);
+}
+
+BinnedFrame binTriangles(const FrameGeometry& geometry, const TileGrid& grid, PassClock* clock) {
+  BinnedFrame frame;
+  binTriangles(geometry, grid, frame, clock);
   return frame;
 }
 

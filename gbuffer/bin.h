@@ -6,6 +6,10 @@
 // array per chunk). A tile then walks the chunks in order, so every pixel
 // sees its triangles in draw order whatever the thread count: no locks, and
 // a deterministic frame.
+//
+// A BinnedFrame is the per-frame arena (llvmpipe's lp_scene): binning into
+// one that a caller keeps (GBufferPass does) reuses its arrays, so a frame
+// after the first allocates nothing and faults no fresh pages.
 #pragma once
 
 #include <cstdint>
@@ -29,10 +33,11 @@ struct TileGrid {
   int tileCount() const { return tiles_x * tiles_y; }
 };
 
+// One chunk's bins: 76 B per set-up triangle plus 4 B per (triangle, tile).
 struct ChunkBins {
   std::vector<TriangleSetup> setups;   // in draw order
-  std::vector<uint32_t> tile_offsets;  // tileCount() + 1: setups of tile t are
-  std::vector<uint32_t> entries;       //   entries[tile_offsets[t] .. tile_offsets[t+1])
+  std::vector<uint32_t> tile_offsets;  // tileCount() + 2 (the last is scratch): setups of
+  std::vector<uint32_t> entries;       //   tile t are entries[tile_offsets[t] .. tile_offsets[t+1])
 };
 
 // What binning counted, per primitive.
@@ -49,12 +54,23 @@ struct BinStats {
 
 struct BinnedFrame {
   TileGrid grid;
-  std::vector<ChunkBins> chunks;
+  std::vector<ChunkBins> chunks;  // in draw order; each keeps its arrays' capacity
   BinStats stats;
+  std::vector<BinStats> chunk_stats;  // scratch, per chunk
+
+  BinnedFrame() = default;
+  BinnedFrame(const BinnedFrame&) = delete;  // tens of MB: never copied by accident
+  BinnedFrame& operator=(const BinnedFrame&) = delete;
+  BinnedFrame(BinnedFrame&&) = default;
+  BinnedFrame& operator=(BinnedFrame&&) = default;
 };
 
-// Runs in parallel inside the caller's task arena; adds its work to clock
-// (gbuffer/pass_clock.h) when given one.
+// Bins the frame into `frame`, reusing its storage (its previous contents are
+// replaced). Runs in parallel inside the caller's task arena; adds its work
+// to clock (gbuffer/pass_clock.h) when given one.
+void binTriangles(const FrameGeometry& geometry, const TileGrid& grid, BinnedFrame& frame,
+                  PassClock* clock = nullptr);
+// The same into a fresh frame.
 BinnedFrame binTriangles(const FrameGeometry& geometry, const TileGrid& grid,
                          PassClock* clock = nullptr);
 

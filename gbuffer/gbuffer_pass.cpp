@@ -29,6 +29,12 @@ double GBufferPassStats::singleThreadFraction(int threads) const {
 
 GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera& camera,
                                const RasterSettings& settings, GBuffer& gbuffer) {
+  GBufferPass pass;
+  return pass.render(geometry, camera, settings, gbuffer);
+}
+
+GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameCamera& camera,
+                                     const RasterSettings& settings, GBuffer& gbuffer) {
   GBufferPassStats stats;
   raster::PassClock clock;
   const auto start = Clock::now();
@@ -43,9 +49,12 @@ GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera&
 
   auto t0 = Clock::now();
   const raster::TileGrid grid(camera.width, camera.height, settings.tile_size);
-  raster::BinnedFrame frame = raster::binTriangles(geometry, grid, &clock);
+  const int64_t cpu_before_bin = clock.cpu_ns.load();
+  raster::binTriangles(geometry, grid, bins_, &clock);
+  const raster::BinnedFrame& frame = bins_;
   stats.bins = frame.stats;
   stats.bin_ms = msSince(t0);
+  stats.bin_cpu_ms = double(clock.cpu_ns.load() - cpu_before_bin) * 1e-6;
 
   t0 = Clock::now();
   std::atomic<uint64_t> fragments{0};
@@ -62,10 +71,6 @@ GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera&
     raster::BusyScope resolve(&resolve_clock);
     raster::resolveTile(geometry, camera, raster::tileRect(grid, tile), gbuffer);
   });
-  {
-    raster::BusyScope busy(&clock);  // freeing the bins
-    raster::BinnedFrame done = std::move(frame);
-  }
   stats.raster_ms = msSince(t0);
   stats.fragments = fragments.load();
   stats.total_ms = msSince(start);

@@ -25,6 +25,7 @@ struct GBufferPassStats {
   uint64_t fragments = 0;  // samples inside a triangle, before the depth test
   double allocate_ms = 0.0;
   double bin_ms = 0.0;
+  double bin_cpu_ms = 0.0;  // thread CPU time of binning (clip, set up, bin)
   double raster_ms = 0.0;  // rasterize + resolve
   double total_ms = 0.0;   // the whole pass, wall time
   double busy_ms = 0.0;    // summed over threads (gbuffer/pass_clock.h)
@@ -37,6 +38,24 @@ struct GBufferPassStats {
   double singleThreadFraction(int threads) const;
 };
 
+// The pass as an object that keeps its per-frame bin arena (the bins of
+// the last frame, a few tens of MB at 250k triangles): rendering frame
+// after frame with one GBufferPass and one GBuffer allocates and faults
+// nothing after the first frame.
+class GBufferPass {
+ public:
+  GBufferPass() = default;
+  GBufferPass(const GBufferPass&) = delete;
+  GBufferPass& operator=(const GBufferPass&) = delete;
+
+  GBufferPassStats render(const FrameGeometry& geometry, const FrameCamera& camera,
+                          const RasterSettings& settings, GBuffer& gbuffer);
+
+ private:
+  raster::BinnedFrame bins_;
+};
+
+// One frame with a fresh arena: GBufferPass().render(...).
 GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera& camera,
                                const RasterSettings& settings, GBuffer& gbuffer);
 

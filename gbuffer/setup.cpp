@@ -10,9 +10,10 @@
 namespace tessera::raster {
 namespace {
 
-int64_t floorDiv(int64_t a, int64_t b) {  // b > 0
-  return a >= 0 ? a / b : -((-a + b - 1) / b);
-}
+// floor(a / 256) and ceil(a / 256): >> is an arithmetic (flooring) shift in C++20.
+static_assert(kSubpixelScale == 256);
+inline int64_t floorSubpixel(int64_t a) { return a >> kSubpixelBits; }
+inline int64_t ceilSubpixel(int64_t a) { return -((-a) >> kSubpixelBits); }
 
 }  // namespace
 
@@ -24,8 +25,8 @@ SetupResult setupTriangle(const Vec4 v[3], int width, int height, bool cull_back
     const double inv_w = 1.0 / double(v[i].w);
     const double px = (double(v[i].x) * inv_w + 1.0) * 0.5 * width;
     const double py = (1.0 - double(v[i].y) * inv_w) * 0.5 * height;  // row 0 at the top
-    sx[i] = int32_t(std::llround(px * kSubpixelScale));
-    sy[i] = int32_t(std::llround(py * kSubpixelScale));
+    sx[i] = int32_t(roundHalfAway(px * kSubpixelScale));
+    sy[i] = int32_t(roundHalfAway(py * kSubpixelScale));
     depth[i] = float(double(v[i].z) * inv_w);
   }
   const int64_t area = int64_t(sx[1] - sx[0]) * (sy[2] - sy[0]) -
@@ -43,10 +44,10 @@ SetupResult setupTriangle(const Vec4 v[3], int width, int height, bool cull_back
   const int64_t half = kSubpixelScale / 2;
   const int32_t lo_x = std::min({sx[0], sx[1], sx[2]}), hi_x = std::max({sx[0], sx[1], sx[2]});
   const int32_t lo_y = std::min({sy[0], sy[1], sy[2]}), hi_y = std::max({sy[0], sy[1], sy[2]});
-  out.min_x = int32_t(std::max<int64_t>(0, -floorDiv(-(lo_x - half), kSubpixelScale)));
-  out.min_y = int32_t(std::max<int64_t>(0, -floorDiv(-(lo_y - half), kSubpixelScale)));
-  out.max_x = int32_t(std::min<int64_t>(width - 1, floorDiv(hi_x - half, kSubpixelScale)));
-  out.max_y = int32_t(std::min<int64_t>(height - 1, floorDiv(hi_y - half, kSubpixelScale)));
+  out.min_x = int32_t(std::max<int64_t>(0, ceilSubpixel(lo_x - half)));
+  out.min_y = int32_t(std::max<int64_t>(0, ceilSubpixel(lo_y - half)));
+  out.max_x = int32_t(std::min<int64_t>(width - 1, floorSubpixel(hi_x - half)));
+  out.max_y = int32_t(std::min<int64_t>(height - 1, floorSubpixel(hi_y - half)));
   if (out.min_x > out.max_x || out.min_y > out.max_y) return SetupResult::Empty;
 
   for (int i = 0; i < 3; ++i) {

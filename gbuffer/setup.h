@@ -29,6 +29,15 @@ struct TriangleSetup {
 
 enum class SetupResult { Ok, Degenerate, BackFaceCulled, Empty };
 
+// std::llround(d) for |d| < 2^62 (rounding halves away from zero), without
+// the library call: d minus its truncation is exact in double, so comparing
+// that remainder with +-0.5 decides the rounding exactly.
+inline int64_t roundHalfAway(double d) {
+  const int64_t t = int64_t(d);  // towards zero
+  const double r = d - double(t);
+  return t + int64_t(r >= 0.5) - int64_t(r <= -0.5);
+}
+
 // v are clip-space vertices (w > 0, inside the guard band), in the
 // primitive's counter-clockwise front-face order.
 SetupResult setupTriangle(const Vec4 v[3], int width, int height, bool cull_back_faces,

@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -489,6 +490,28 @@ TEST(Clip, QuadCrossingNearPlaneCoversEachPixelOnce) {
     }
   }
   EXPECT_GT(judged_inside, 10000);
+}
+
+TEST(Clip, ImageOutcodeEqualsThePlaneLoop) {
+  for (const auto& [w, h] : {std::pair{64, 48}, std::pair{1920, 1080}, std::pair{7, 16384}}) {
+    const ClipPlanes planes = ClipPlanes::forImage(w, h);
+    const float gx = planes.planes[2].w, gy = planes.planes[4].w;
+    std::mt19937 rng(uint32_t(w + h));
+    std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+    for (int i = 0; i < 100000; ++i) {
+      const float wc = u(rng);
+      Vec4 v(u(rng) * gx, u(rng) * gy, u(rng), wc);
+      switch (i % 5) {  // exactly on planes
+        case 0: v.x = -gx * wc; break;
+        case 1: v.z = wc; break;
+        case 2: v.z = 0.0f; break;
+        case 3: v.y = gy * wc; break;
+        default: break;
+      }
+      ASSERT_EQ(raster::imageOutcode(gx, gy, v), raster::outcode(planes, v))
+          << v.x << " " << v.y << " " << v.z << " " << v.w;
+    }
+  }
 }
 
 TEST(Clip, NonFiniteVerticesAreCountedInvalid) {

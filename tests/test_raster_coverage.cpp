@@ -13,10 +13,14 @@
 #include <gtest/gtest.h>
 
 #include "core/camera.h"
+#include "core/frame_camera.h"
 #include "core/material.h"
 #include "core/math.h"
 #include "core/render.h"
 #include "core/scene.h"
+#include "gbuffer/bin.h"
+#include "gbuffer/clip.h"
+#include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer.h"
 #include "gbuffer/limits.h"
 #include "gbuffer/raster_tile.h"
@@ -741,6 +745,138 @@ TEST(RasterCoverage, GBufferIsBitIdenticalAcrossThreadsAndTiles) {
       EXPECT_EQ(f.stats.triangles_drawn, ref.stats.triangles_drawn) << what;
     }
   }
+}
+
+// ---------------------------------------------------------------------------
+// Binning against a reference binner: per primitive in draw order, the
+// clipper's outcode() loop, clipTriangle and setupTriangle, and every tile
+// whose pixels meet the setup's box, tested tile by tile. The fast binner
+// (trivial accept, two-pass counting, one-tile shortcut, reused arena) must
+// give every tile the same setups, bit for bit, in the same order.
+
+struct BinnedSetup {
+  TriangleSetup setup;
+  bool operator==(const BinnedSetup& o) const {
+    return std::memcmp(&setup, &o.setup, sizeof(TriangleSetup)) == 0;
+  }
+};
+
+std::vector<std::vector<BinnedSetup>> ReferenceBins(const FrameGeometry& g,
+                                                    const raster::TileGrid& grid) {
+  const raster::ClipPlanes planes = raster::ClipPlanes::forImage(grid.width, grid.height);
+  std::vector<std::vector<BinnedSetup>> tiles(size_t(grid.tileCount()));
+  for (size_t prim = 0; prim < g.primitiveCount(); ++prim) {
+    const uint32_t* idx = &g.vertices[3 * prim];
+    const Vec4 tri[3] = {g.clip[idx[0]], g.clip[idx[1]], g.clip[idx[2]]};
+    bool finite = true;
+    for (const Vec4& v : tri) finite &= std::isfinite(v.x + v.y + v.z + v.w);
+    if (!finite) continue;
+    const unsigned c0 = raster::outcode(planes, tri[0]), c1 = raster::outcode(planes, tri[1]),
+                   c2 = raster::outcode(planes, tri[2]);
+    if (c0 & c1 & c2) continue;
+    Vec4 poly[raster::kMaxClippedVertices];
+    int n = 3;
+    if (c0 | c1 | c2) {
+      glm::dvec4 exact[3];
+      for (int k = 0; k < 3; ++k)
+        exact[k] = g.world_to_clip * glm::dvec4(glm::dvec3(g.world_position[idx[k]]), 1.0);
+      n = raster::clipTriangle(planes, exact, poly);
+    } else {
+      std::copy(tri, tri + 3, poly);
+    }
+    const bool cull = !g.materials[g.material[prim]].double_sided;
+    for (int k = 1; k + 1 < n; ++k) {
+      const Vec4 fan[3] = {poly[0], poly[k], poly[k + 1]};
+      TriangleSetup s;
+      if (raster::setupTriangle(fan, grid.width, grid.height, cull, uint32_t(prim), s) !=
+          SetupResult::Ok)
+        continue;
+      for (int t = 0; t < grid.tileCount(); ++t) {
+        const raster::TileRect r = raster::tileRect(grid, t);
+        if (s.max_x >= r.x0 && s.min_x < r.x1 && s.max_y >= r.y0 && s.min_y < r.y1)
+          tiles[size_t(t)].push_back(BinnedSetup{s});
+      }
+    }
+  }
+  return tiles;
+}
+
+// Each tile's setups in the order the tile walk sees them.
+std::vector<std::vector<BinnedSetup>> TileLists(const raster::BinnedFrame& frame) {
+  std::vector<std::vector<BinnedSetup>> tiles(size_t(frame.grid.tileCount()));
+  for (const raster::ChunkBins& chunk : frame.chunks) {
+    for (int t = 0; t < frame.grid.tileCount(); ++t) {
+      for (uint32_t e = chunk.tile_offsets[t]; e < chunk.tile_offsets[t + 1]; ++e)
+        tiles[size_t(t)].push_back(BinnedSetup{chunk.setups[chunk.entries[e]]});
+    }
+  }
+  return tiles;
+}
+
+FrameGeometry GeometryOf(const Scene& scene, int w, int h) {
+  Expected<FrameGeometry> g = buildFrameGeometry(scene, makeFrameCamera(*scene.camera, w, h));
+  EXPECT_TRUE(bool(g));
+  return std::move(*g);
+}
+
+void ExpectSameBins(const std::vector<std::vector<BinnedSetup>>& want,
+                    const std::vector<std::vector<BinnedSetup>>& got, const std::string& what) {
+  ASSERT_EQ(want.size(), got.size()) << what;
+  size_t entries = 0;
+  for (size_t t = 0; t < want.size(); ++t) {
+    EXPECT_TRUE(want[t] == got[t]) << what << ", tile " << t << ": " << want[t].size()
+                                   << " reference setups, " << got[t].size() << " binned";
+    entries += want[t].size();
+  }
+  EXPECT_GT(entries, 0u) << what;
+}
+
+TEST(RasterBinning, EveryTileGetsTheReferenceSetupsInDrawOrder) {
+  constexpr int kW = 200, kH = 150;
+  const Scene scene = RandomScene(9000, 91u);  // three chunks, some clipped, some culled
+  const FrameGeometry g = GeometryOf(scene, kW, kH);
+  for (int tile : {16, 24, 64, 100, 256}) {
+    const raster::TileGrid grid(kW, kH, tile);
+    const raster::BinnedFrame frame = raster::binTriangles(g, grid);
+    EXPECT_GT(frame.stats.triangles_clipped, 0u);
+    EXPECT_GT(frame.stats.triangles_culled, 0u);
+    EXPECT_EQ(frame.stats.triangles_in, g.primitiveCount());
+    ExpectSameBins(ReferenceBins(g, grid), TileLists(frame), "tile " + std::to_string(tile));
+  }
+}
+
+TEST(RasterBinning, ReusedArenaBinsLikeAFreshOne) {
+  const Scene big = RandomScene(9000, 5u), small = RandomScene(700, 6u);
+  const FrameGeometry gb = GeometryOf(big, 200, 150), gs = GeometryOf(small, 90, 70);
+  raster::BinnedFrame arena;
+  // Big frame, then a smaller frame on another grid, then the big one again.
+  const struct {
+    const FrameGeometry* g;
+    raster::TileGrid grid;
+  } frames[] = {{&gb, raster::TileGrid(200, 150, 32)},
+                {&gs, raster::TileGrid(90, 70, 16)},
+                {&gb, raster::TileGrid(200, 150, 64)}};
+  for (const auto& f : frames) {
+    raster::binTriangles(*f.g, f.grid, arena);
+    const raster::BinnedFrame fresh = raster::binTriangles(*f.g, f.grid);
+    ASSERT_EQ(arena.chunks.size(), fresh.chunks.size());
+    EXPECT_EQ(arena.stats.triangles_drawn, fresh.stats.triangles_drawn);
+    EXPECT_EQ(arena.stats.triangles_outside, fresh.stats.triangles_outside);
+    ExpectSameBins(TileLists(fresh), TileLists(arena),
+                   "tile " + std::to_string(f.grid.tile_size));
+  }
+}
+
+TEST(RasterBinning, FastRoundingEqualsLlround) {
+  std::vector<double> values = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5,
+                                0.49999999999999994, -0.49999999999999994,
+                                4503599627370495.5, -4503599627370495.5, 4503599627370497.0,
+                                double(1 << 23) + 0.5, -double(1 << 23) - 0.5};
+  std::mt19937_64 rng(3u);
+  std::uniform_real_distribution<double> u(-double(1 << 24), double(1 << 24));
+  for (int i = 0; i < 200000; ++i) values.push_back(u(rng));
+  for (int i = -4000; i <= 4000; ++i) values.push_back(double(i) / 8.0);  // halves, exactly
+  for (double d : values) ASSERT_EQ(raster::roundHalfAway(d), std::llround(d)) << d;
 }
 
 }  // namespace
