@@ -104,6 +104,13 @@ lighting (see README "Choosing a culling mode"):
 
 scene:
   --scene N                render scene N of the file (default: its default scene)
+  --camera INDEX|NAME      view through the file's camera of that glTF index or
+                           name (default: the first camera node), or "default":
+                           SCENES.md's framing even when the file has cameras
+  --fov DEGREES            vertical field of view of the default camera (45)
+  --look-from X,Y,Z        the default camera's eye (world space)
+  --look-at X,Y,Z          the point the default camera looks at (default: the
+                           centre of the scene's bounding box)
   --no-default-lights      do not add the default light rig to a scene without lights
   --allow-path DIR         let buffer and image URIs name files under DIR too
                            (by default only the scene's folder and below)
@@ -165,7 +172,7 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
           "--shading", "--specular", "--blinn-scale", "--ambient", "--aov", "--exposure",
           "--stats", "--toon-bands", "--outline-width", "--scene", "--allow-path",
           "--memory-budget", "--culling", "--lighting-tile", "--heatmap", "--outline-depth",
-          "--outline-normal"};
+          "--outline-normal", "--camera", "--fov", "--look-from", "--look-at"};
       bool known = false;
       for (const std::string& k : kValued) known = known || k == a;
       if (!known) return usage("unknown option '" + a + "'; try 'tessera render --help'");
@@ -193,6 +200,29 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
         if (!f) return f.error();
         if (a == "--outline-depth") s.shading.toon.depth_threshold = *f;
         if (a == "--outline-normal") s.shading.toon.normal_threshold = *f;
+      } else if (a == "--camera") {
+        if (v.empty()) return usage("--camera expects a camera index or name");
+        if (v == "default") {
+          s.default_camera = true;
+        } else {
+          o.camera = v;
+        }
+      } else if (a == "--fov") {
+        Expected<float> f = parseFloat(a, v);
+        if (!f) return f.error();
+        if (!(*f > 0.0f && *f < 180.0f))
+          return usage("--fov expects degrees between 0 and 180, got '" + v + "'");
+        s.fov = *f * kPi / 180.0f;
+      } else if (a == "--look-from" || a == "--look-at") {
+        const std::vector<std::string> parts = splitCommas(v);
+        Vec3 p(0.0f);
+        if (parts.size() != 3) return usage(a + " expects X,Y,Z, got '" + v + "'");
+        for (int k = 0; k < 3; ++k) {
+          Expected<float> f = parseFloat(a, parts[size_t(k)]);
+          if (!f) return usage(a + " expects X,Y,Z (three numbers), got '" + v + "'");
+          p[k] = *f;
+        }
+        (a == "--look-from" ? s.look_from : s.look_at) = p;
       } else if (a == "--allow-path") {
         std::error_code ec;
         if (v.empty() || !std::filesystem::is_directory(v, ec))

@@ -24,6 +24,9 @@ struct RenderOptions {
   std::vector<Aov> aovs;
   float exposure = 0.0f;
   int scene_index = -1;
+  // --camera INDEX|NAME: one of the file's cameras (core/gltf_loader.h's
+  // selectCamera); "default" sets settings.default_camera instead.
+  std::optional<std::string> camera;
   bool quiet = false;
   // Folders besides the scene's own that its buffers and images may come from.
   std::vector<std::filesystem::path> allow_paths;

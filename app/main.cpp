@@ -72,6 +72,14 @@ int runRender(const tessera::cli::RenderOptions& options) {
     for (const std::string& w : loaded->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   }
 
+  if (options.camera) {
+    Expected<Camera> camera = selectCamera(loaded->scene, *options.camera);
+    if (!camera)
+      return fail(makeError(camera.error().kind,
+                            options.scene.string() + ": " + camera.error().message));
+    loaded->scene.camera = *camera;
+  }
+
   Progress progress(!options.quiet);
   RenderSettings settings = options.settings;
   settings.progress = &progress;

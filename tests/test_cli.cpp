@@ -103,6 +103,11 @@ TEST_F(Cli, RefusesBadArgumentsWithUsageExitAndOneLine) {
       std::string("render ") + kRoom + " -o " + out + " --aov motion",
       std::string("render ") + kRoom + " -o " + out + " --exposure",
       std::string("render ") + kRoom + " -o " + path("o.tif"),
+      std::string("render ") + kRoom + " -o " + out + " --camera no-such-camera",
+      std::string("render ") + kRoom + " -o " + out + " --camera 7",
+      std::string("render ") + kRoom + " -o " + out + " --fov 180",
+      std::string("render ") + kRoom + " -o " + out + " --look-from 1,2",
+      std::string("render ") + kRoom + " -o " + out + " --look-at 1,x,3",
   };
   for (const std::string& args : cases) {
     SCOPED_TRACE(args);
@@ -129,6 +134,15 @@ TEST_F(Cli, UnwritableOutputIsAnOutputErrorAndLeavesNoFile) {
   EXPECT_TRUE(isOneLine(r.err)) << r.err;
   EXPECT_NE(r.err.find("missing/o.exr"), std::string::npos);
   EXPECT_EQ(fileCount(), 0u);
+}
+
+TEST_F(Cli, DefaultCameraTakesFovAndLookFromLookAt) {
+  const std::string out = path("cam.exr");
+  CliRun r = run(std::string("render ") + kRoom + " -o " + out +
+                 " --quiet --width 32 --height 24 --camera default --fov 60 --look-from 0,1,8"
+                 " --look-at 0,1,0");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out));
 }
 
 TEST_F(Cli, RendersExrPngAndStats) {
