@@ -34,6 +34,9 @@ add_library(tessera_warnings INTERFACE)
 target_compile_options(tessera_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers>)
 
+# Before the first use of CMAKE_INSTALL_INCLUDEDIR (the include paths below).
+include(GNUInstallDirs)
+
 add_library(tessera STATIC)
 add_library(tessera::tessera ALIAS tessera)
 target_compile_features(tessera PUBLIC cxx_std_20)
@@ -62,7 +65,6 @@ target_link_libraries(tessera
           nlohmann_json::nlohmann_json
           $<BUILD_INTERFACE:tessera_warnings>)
 
-include(GNUInstallDirs)
 add_subdirectory(core)
 add_subdirectory(gbuffer)
 add_subdirectory(lighting)

@@ -16,6 +16,17 @@ struct RgbaImage {
 
   // Sizes the image and clears it to transparent black, reusing the planes'
   // memory when the size is unchanged (a fresh 1080p image costs page faults).
+  // Sizes the image, leaving the values unset: for passes that write every pixel.
+  void resizeUninitialized(int w, int h) {
+    width = w;
+    height = h;
+    const size_t n = size_t(w) * size_t(h);
+    r.resizeUninitialized(n);
+    g.resizeUninitialized(n);
+    b.resizeUninitialized(n);
+    a.resizeUninitialized(n);
+  }
+
   void reset(int w, int h) {
     width = w;
     height = h;

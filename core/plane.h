@@ -50,6 +50,8 @@ class Plane {
     reallocate(n);
     detail::fillPlane(data_, &value, sizeof(T), n);
   }
+  // Sizes the plane to n elements left unset, for a pass that writes every one.
+  void resizeUninitialized(size_t n) { reallocate(n); }
   void clear() { reallocate(0); }
 
   size_t size() const { return size_; }

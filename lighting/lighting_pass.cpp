@@ -104,8 +104,9 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
                            const ShadingSettings& settings, const LightingOptions& options,
                            RgbaImage& out, Plane<float>* light_count) {
   LightingStats stats;
-  out.reset(gb.width, gb.height);
-  if (light_count) light_count->assign(gb.pixelCount(), 0.0f);
+  // Every pixel is written below (background included): no clearing pass.
+  out.resizeUninitialized(gb.width, gb.height);
+  if (light_count) light_count->resizeUninitialized(gb.pixelCount());
   const LightingTileGrid grid(gb.width, gb.height, std::clamp(options.tile_size, 4, 32));
 
   auto t0 = Clock::now();
@@ -122,7 +123,6 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
       [] { return std::make_unique<TileScratch>(); });
   std::atomic<uint64_t> evaluations{0}, covered{0};
   tbb::parallel_for(0, grid.count(), [&](int tile) {
-    if (bounds[size_t(tile)].empty()) return;
     const int x0 = (tile % grid.tiles_x) * grid.tile, y0 = (tile / grid.tiles_x) * grid.tile;
     const int x1 = std::min(gb.width, x0 + grid.tile), y1 = std::min(gb.height, y0 + grid.tile);
     const uint32_t* ids = lists.begin(tile);
@@ -131,7 +131,11 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
     for (int y = y0; y < y1; ++y) {
       for (int x = x0; x < x1; ++x) {
         const size_t p = gb.index(x, y);
-        if (!isCovered(gb.visibility[p])) continue;
+        if (!isCovered(gb.visibility[p])) {  // background: transparent black, no lights
+          out.r[p] = out.g[p] = out.b[p] = out.a[p] = 0.0f;
+          if (light_count) (*light_count)[p] = 0.0f;
+          continue;
+        }
         ++tile_covered;
         if (light_count) (*light_count)[p] = float(count);
         if (options.toon) {
@@ -141,7 +145,7 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
         }
       }
     }
-    if (!options.toon && options.path == LightingPath::Simd) {
+    if (!options.toon && options.path == LightingPath::Simd && tile_covered > 0) {
       shadeTileSimd(gb, camera, lights, soa, settings, options, x0, y0, x1, y1, ids, count,
                     *scratch.local(), out);
     }
