@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "core/check.h"
@@ -55,10 +56,24 @@ inline TileSpan tileSpan(const TriangleSetup& s, const TileDivider& div) {
 // set up every triangle and count its tiles, then place each setup's index
 // in its tiles' lists. Counting first means no (tile, setup) pair array and
 // no sort: the writes go straight to their final place, in draw order.
-void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& planes,
-              const TileDivider& div, size_t first, size_t last, ChunkBins& bins,
-              BinStats& stats) {
+// Outcodes and snapped positions of vertices [first, last).
+void snapVertices(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& planes,
+                  size_t first, size_t last, BinnedFrame& frame) {
   const float gx = planes.planes[2].w, gy = planes.planes[4].w;
+  for (size_t i = first; i < last; ++i) {
+    const Vec4& v = g.clip[i];
+    uint8_t code = BinnedFrame::kNonFiniteVertex;
+    if (isFiniteClip(v)) code = uint8_t(imageOutcode(gx, gy, v));
+    frame.vertex_codes[i] = code;
+    if (code == 0) frame.snapped[i] = snapVertex(v, grid.width, grid.height);
+  }
+}
+
+void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& planes,
+              const TileDivider& div, const BinnedFrame& frame, size_t first, size_t last,
+              ChunkBins& bins, BinStats& stats) {
+  const uint8_t* const codes = frame.vertex_codes.data();
+  const SnappedVertex* const snapped = frame.snapped.data();
   const size_t tiles = size_t(grid.tileCount());
   const uint32_t tiles_x = uint32_t(grid.tiles_x);
   bins.setups.clear();  // keeps its capacity: a reused frame allocates nothing here
@@ -73,21 +88,20 @@ void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& pl
   // Pass 1: clip, set up, count.
   for (size_t prim = first; prim < last; ++prim) {
     const uint32_t* idx = &g.vertices[3 * prim];
-    const Vec4 tri[3] = {g.clip[idx[0]], g.clip[idx[1]], g.clip[idx[2]]};
-    if (!isFiniteClip(tri[0]) || !isFiniteClip(tri[1]) || !isFiniteClip(tri[2])) {
+    const unsigned c0 = codes[idx[0]], c1 = codes[idx[1]], c2 = codes[idx[2]];
+    if ((c0 | c1 | c2) & BinnedFrame::kNonFiniteVertex) {
       ++stats.triangles_invalid;
       continue;
     }
-    const unsigned c0 = imageOutcode(gx, gy, tri[0]), c1 = imageOutcode(gx, gy, tri[1]),
-                   c2 = imageOutcode(gx, gy, tri[2]);
     if (c0 & c1 & c2) {  // all outside one plane
       ++stats.triangles_outside;
       continue;
     }
     const bool cull = !g.materials[g.material[prim]].double_sided;
     if ((c0 | c1 | c2) == 0) {  // the common case: inside every plane, one setup
+      const SnappedVertex tri[3] = {snapped[idx[0]], snapped[idx[1]], snapped[idx[2]]};
       TriangleSetup s;
-      const SetupResult r = setupTriangle(tri, grid.width, grid.height, cull, uint32_t(prim), s);
+      const SetupResult r = setupSnapped(tri, grid.width, grid.height, cull, uint32_t(prim), s);
       if (r != SetupResult::Ok) {
         ++(r == SetupResult::BackFaceCulled ? stats.triangles_culled
            : r == SetupResult::Degenerate   ? stats.triangles_degenerate
@@ -171,12 +185,23 @@ void binTriangles(const FrameGeometry& geometry, const TileGrid& grid, BinnedFra
     frame.stats = BinStats{};
     frame.chunks.resize(chunk_count);  // existing chunks keep their arrays
     frame.chunk_stats.assign(chunk_count, BinStats{});
+    frame.snapped.resize(geometry.vertexCount());  // no-op once the frame has this size
+    frame.vertex_codes.resize(geometry.vertexCount());
   }
+  // Per vertex first: no dependencies from one vertex to the next, so the
+  // divisions and roundings overlap, and each is done once, not per use.
+  constexpr size_t kVertexGrain = 16384;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, geometry.vertexCount(), kVertexGrain),
+                    [&](const tbb::blocked_range<size_t>& r) {
+                      BusyScope busy(clock);
+                      snapVertices(geometry, grid, planes, r.begin(), r.end(), frame);
+                    });
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
     BusyScope busy(clock);
     const size_t first = c * kTrianglesPerChunk;
     const size_t last = std::min(prims, first + kTrianglesPerChunk);
-    binChunk(geometry, grid, planes, div, first, last, frame.chunks[c], frame.chunk_stats[c]);
+    binChunk(geometry, grid, planes, div, frame, first, last, frame.chunks[c],
+             frame.chunk_stats[c]);
   });
   BusyScope serial(clock);
   for (const BinStats& s : frame.chunk_stats) frame.stats.add(s);

@@ -56,7 +56,13 @@ struct BinnedFrame {
   TileGrid grid;
   std::vector<ChunkBins> chunks;  // in draw order; each keeps its arrays' capacity
   BinStats stats;
+  // Scratch, per vertex of the frame (13 B): snapVertex's result where the
+  // vertex is inside every clip plane, and its outcode (kNonFiniteVertex
+  // for NaN or infinite coordinates).
+  std::vector<SnappedVertex> snapped;
+  std::vector<uint8_t> vertex_codes;
   std::vector<BinStats> chunk_stats;  // scratch, per chunk
+  static constexpr uint8_t kNonFiniteVertex = 0x80;
 
   BinnedFrame() = default;
   BinnedFrame(const BinnedFrame&) = delete;  // tens of MB: never copied by accident

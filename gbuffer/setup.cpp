@@ -19,16 +19,16 @@ inline int64_t ceilSubpixel(int64_t a) { return -((-a) >> kSubpixelBits); }
 
 SetupResult setupTriangle(const Vec4 v[3], int width, int height, bool cull_back_faces,
                           uint32_t primitive, TriangleSetup& out) {
-  int32_t sx[3], sy[3];
-  float depth[3];
-  for (int i = 0; i < 3; ++i) {
-    const double inv_w = 1.0 / double(v[i].w);
-    const double px = (double(v[i].x) * inv_w + 1.0) * 0.5 * width;
-    const double py = (1.0 - double(v[i].y) * inv_w) * 0.5 * height;  // row 0 at the top
-    sx[i] = int32_t(roundHalfAway(px * kSubpixelScale));
-    sy[i] = int32_t(roundHalfAway(py * kSubpixelScale));
-    depth[i] = float(double(v[i].z) * inv_w);
-  }
+  const SnappedVertex snapped[3] = {snapVertex(v[0], width, height),
+                                    snapVertex(v[1], width, height),
+                                    snapVertex(v[2], width, height)};
+  return setupSnapped(snapped, width, height, cull_back_faces, primitive, out);
+}
+
+SetupResult setupSnapped(const SnappedVertex v[3], int width, int height, bool cull_back_faces,
+                         uint32_t primitive, TriangleSetup& out) {
+  int32_t sx[3] = {v[0].x, v[1].x, v[2].x}, sy[3] = {v[0].y, v[1].y, v[2].y};
+  float depth[3] = {v[0].depth, v[1].depth, v[2].depth};
   const int64_t area = int64_t(sx[1] - sx[0]) * (sy[2] - sy[0]) -
                        int64_t(sy[1] - sy[0]) * (sx[2] - sx[0]);
   if (area == 0) return SetupResult::Degenerate;

@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "core/math.h"
+#include "gbuffer/limits.h"
 
 namespace tessera::raster {
 
@@ -42,6 +43,29 @@ inline int64_t roundHalfAway(double d) {
 // primitive's counter-clockwise front-face order.
 SetupResult setupTriangle(const Vec4 v[3], int width, int height, bool cull_back_faces,
                           uint32_t primitive, TriangleSetup& out);
+
+// A vertex on the fixed-point grid: the per-vertex half of setupTriangle,
+// which the binner runs once per vertex (shared by about six triangles in a
+// mesh) in a loop without dependencies instead of three times per triangle.
+struct SnappedVertex {
+  int32_t x, y;  // 1/256 pixel
+  float depth;   // reversed-Z z / w
+};
+inline SnappedVertex snapVertex(const Vec4& v, int width, int height);
+
+// setupTriangle from snapVertex's vertices: setupTriangle(v) is exactly
+// setupSnapped({snapVertex(v[0]), snapVertex(v[1]), snapVertex(v[2])}).
+SetupResult setupSnapped(const SnappedVertex v[3], int width, int height, bool cull_back_faces,
+                         uint32_t primitive, TriangleSetup& out);
+
+inline SnappedVertex snapVertex(const Vec4& v, int width, int height) {
+  const double inv_w = 1.0 / double(v.w);
+  const double px = (double(v.x) * inv_w + 1.0) * 0.5 * width;
+  const double py = (1.0 - double(v.y) * inv_w) * 0.5 * height;  // row 0 at the top
+  return SnappedVertex{int32_t(roundHalfAway(px * double(kSubpixelScale))),
+                       int32_t(roundHalfAway(py * double(kSubpixelScale))),
+                       float(double(v.z) * inv_w)};
+}
 
 // An edge from a to b is a top edge (horizontal, interior below) or a left
 // edge (interior to its right): samples exactly on it are inside.
