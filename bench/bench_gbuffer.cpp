@@ -81,7 +81,7 @@ Scene tinyTriangles() {
   return s;
 }
 
-// A grid of UV spheres over a ground plane (bench_frame.cpp's field).
+// A grid of UV spheres over a ground plane.
 Scene sphereField(int spheres_per_side, int segments) {
   Scene s;
   s.materials.push_back(phongMaterial(Vec3(0.7f), Vec3(0.3f), 32.0f, Vec3(0.7f)));
