@@ -2,8 +2,8 @@
 // field at 1920x1080 on two threads, for 1 to 1,048,576 point and spot
 // lights, with culling none / tiles / clusters.
 //
-//   build/bench/tessera_bench_lighting --benchmark_repetitions=3 \
-//       --benchmark_report_aggregates_only=true
+//   build/bench/tessera_bench_lighting --benchmark_repetitions=3
+//       (add --benchmark_report_aggregates_only=true for medians only)
 //
 // Counters: cull_ms (tile bounds + light lists), evals/s (light-pixel
 // evaluations per second, the list length summed over covered pixels),

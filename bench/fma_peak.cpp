@@ -6,17 +6,29 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "core/cpu_features.h"
+
 namespace tessera::bench {
 
 // In fma_peak_avx512.cpp / fma_peak_avx2.cpp (compiled with their flags):
 // runs `iterations` of 16 independent FMA chains and returns a value that
 // depends on all of them (so nothing is optimised away).
+// Only x86-64 builds have them (bench/CMakeLists.txt); elsewhere the peak is 0.
+#if defined(__x86_64__)
 float fmaChainsAvx512(long iterations);
 float fmaChainsAvx2(long iterations);
+#else
+inline float fmaChainsAvx512(long) { return 0.0f; }
+inline float fmaChainsAvx2(long) { return 0.0f; }
+#endif
 
 FmaPeak measureFmaPeak(double seconds) {
-  const bool avx512 = __builtin_cpu_supports("avx512f");
-  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#if defined(__x86_64__)
+  const bool avx512 = cpuHasAvx512f();
+  const bool avx2 = cpuHasAvx2Fma();
+#else
+  const bool avx512 = false, avx2 = false;
+#endif
   if (!avx512 && !avx2) return {0.0, "none"};
   const int lanes = avx512 ? 16 : 8;
   const int threads = tbb::this_task_arena::max_concurrency();

@@ -1,5 +1,6 @@
 target_sources(tessera PRIVATE
   atomic_file.cpp
+  cpu_features.cpp
   exr_output.cpp
   frame_camera.cpp
   frame_output.cpp

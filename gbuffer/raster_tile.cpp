@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/cpu_features.h"
 #include "gbuffer/limits.h"
 #include "gbuffer/raster_kernel.h"
 #include "gbuffer/resolve.h"
@@ -39,14 +40,14 @@ bool rasterIsaAvailable(RasterIsa isa) {
     case RasterIsa::Scalar:
       return true;
     case RasterIsa::Avx2:
-#if TESSERA_HAVE_AVX2 && defined(__x86_64__)
-      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#if TESSERA_HAVE_AVX2
+      return cpuHasAvx2Fma();
 #else
       return false;
 #endif
     case RasterIsa::Avx512:
-#if TESSERA_HAVE_AVX512 && defined(__x86_64__)
-      return __builtin_cpu_supports("avx512f");
+#if TESSERA_HAVE_AVX512
+      return cpuHasAvx512f();
 #else
       return false;
 #endif

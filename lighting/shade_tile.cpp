@@ -1,5 +1,7 @@
 #include "lighting/shade_tile.h"
 
+#include "core/cpu_features.h"
+
 namespace tessera {
 
 // Each kernel translation unit defines one of these.
@@ -41,14 +43,14 @@ bool kernelAvailable(KernelIsa isa) {
     case KernelIsa::Scalar:
       return true;
     case KernelIsa::Avx2:
-#if TESSERA_HAVE_AVX2 && defined(__x86_64__)
-      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+#if TESSERA_HAVE_AVX2
+      return cpuHasAvx2Fma();
 #else
       return false;
 #endif
     case KernelIsa::Avx512:
-#if TESSERA_HAVE_AVX512 && defined(__x86_64__)
-      return __builtin_cpu_supports("avx512f");
+#if TESSERA_HAVE_AVX512
+      return cpuHasAvx512f();
 #else
       return false;
 #endif
