@@ -75,13 +75,6 @@ Ray FrameCamera::primaryRay(double sx, double sy) const {
   return Ray{DVec3(eye) + a * r + b * u, f};
 }
 
-Vec3 FrameCamera::viewDirection(const Vec3& p) const {
-  if (camera.projection == ProjectionType::Orthographic) return -forward;
-  return glm::normalize(eye - p);
-}
-
-float FrameCamera::viewDepth(const Vec3& p) const { return glm::dot(p - eye, forward); }
-
 Bounds sceneBounds(const Scene& scene) {
   Bounds b;
   for (const MeshInstance& inst : scene.instances) {

@@ -38,9 +38,13 @@ struct FrameCamera {
   // The ray through screen point (sx, sy) in pixels, y down (pixel centres at +0.5).
   Ray primaryRay(double sx, double sy) const;
   // Unit direction from world point p toward the eye (SHADING.md's v).
-  Vec3 viewDirection(const Vec3& p) const;
+  // Inline: the lighting pass asks once per pixel.
+  Vec3 viewDirection(const Vec3& p) const {
+    if (camera.projection == ProjectionType::Orthographic) return -forward;
+    return glm::normalize(eye - p);
+  }
   // -z_view of a world point: positive in front of the camera.
-  float viewDepth(const Vec3& p) const;
+  float viewDepth(const Vec3& p) const { return glm::dot(p - eye, forward); }
 };
 
 FrameCamera makeFrameCamera(const Camera& camera, int width, int height);
