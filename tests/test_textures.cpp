@@ -274,7 +274,9 @@ TEST_F(Textures, BilinearMagnificationBlendsLinearTexelsAndWrapsAtTheEdge) {
       const float t = px / 2.0f - 0.25f;
       const int i0 = int(std::floor(t));
       const float a = t - float(i0);
-      auto red = [&](int i) { return srgbToLinear(uint8_t(20 + 50 * wrapped(i, 4, name))); };
+      // clang 14 cannot capture a structured binding: copy it first.
+      const std::string& mode = name;
+      auto red = [&](int i) { return srgbToLinear(uint8_t(20 + 50 * wrapped(i, 4, mode))); };
       const float expected = (1 - a) * red(i0) + a * red(i0 + 1);
       EXPECT_NEAR(gb.kd.x[gb.index(px, 3)], expected, 2e-5f) << px;
     }
