@@ -27,6 +27,7 @@ SetupResult setupTriangle(const Vec4 v[3], int width, int height, bool cull_back
 
 SetupResult setupSnapped(const SnappedVertex v[3], int width, int height, bool cull_back_faces,
                          uint32_t primitive, TriangleSetup& out) {
+  if (!(v[0].valid && v[1].valid && v[2].valid)) return SetupResult::Degenerate;
   int32_t sx[3] = {v[0].x, v[1].x, v[2].x}, sy[3] = {v[0].y, v[1].y, v[2].y};
   float depth[3] = {v[0].depth, v[1].depth, v[2].depth};
   const int64_t area = int64_t(sx[1] - sx[0]) * (sy[2] - sy[0]) -

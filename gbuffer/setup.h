@@ -10,6 +10,7 @@
 // (glTF front faces) have negative area in screen space, because y flips.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "core/math.h"
@@ -50,6 +51,10 @@ SetupResult setupTriangle(const Vec4 v[3], int width, int height, bool cull_back
 struct SnappedVertex {
   int32_t x, y;  // 1/256 pixel
   float depth;   // reversed-Z z / w
+  // False when the projection is unusable: w <= 0 or a NaN or runaway
+  // coordinate, which rounding near w = 0 can produce even for vertices the
+  // clipper kept (found by fuzzing). setupSnapped drops such triangles.
+  bool valid;
 };
 inline SnappedVertex snapVertex(const Vec4& v, int width, int height);
 
@@ -62,9 +67,13 @@ inline SnappedVertex snapVertex(const Vec4& v, int width, int height) {
   const double inv_w = 1.0 / double(v.w);
   const double px = (double(v.x) * inv_w + 1.0) * 0.5 * width;
   const double py = (1.0 - double(v.y) * inv_w) * 0.5 * height;  // row 0 at the top
+  // Twice the guard band: past it the vertex cannot be one the clipper kept.
+  constexpr double kLimit = 2.0 * kGuardBandPixels + kMaxImageSide;
+  if (!(v.w > 0.0f && std::abs(px) <= kLimit && std::abs(py) <= kLimit))  // false for NaN
+    return SnappedVertex{0, 0, 0.0f, false};
   return SnappedVertex{int32_t(roundHalfAway(px * double(kSubpixelScale))),
                        int32_t(roundHalfAway(py * double(kSubpixelScale))),
-                       float(double(v.z) * inv_w)};
+                       float(double(v.z) * inv_w), true};
 }
 
 // An edge from a to b is a top edge (horizontal, interior below) or a left

@@ -538,5 +538,26 @@ TEST(Clip, NonFiniteVerticesAreCountedInvalid) {
   }
 }
 
+// Found by fuzzing: a vertex the clipper keeps can still project to NaN or
+// a runaway coordinate when w rounds to 0; setup drops the triangle instead
+// of converting NaN to an integer (undefined behaviour).
+TEST(Clip, SetupDropsTrianglesWhoseProjectionIsNotFinite) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const Vec4 good[3] = {Vec4(-0.5f, -0.5f, 0.5f, 1.0f), Vec4(0.5f, -0.5f, 0.5f, 1.0f),
+                        Vec4(0.0f, 0.5f, 0.5f, 1.0f)};
+  raster::TriangleSetup s;
+  ASSERT_EQ(raster::setupTriangle(good, 64, 48, false, 0, s), raster::SetupResult::Ok);
+  for (const Vec4& bad : {Vec4(0.0f, 0.0f, 0.0f, 0.0f), Vec4(1.0f, 0.0f, 0.0f, 1e-30f),
+                          Vec4(nan, 0.0f, 0.5f, 1.0f), Vec4(0.0f, 0.0f, 0.5f, -1.0f)}) {
+    for (int k = 0; k < 3; ++k) {
+      Vec4 tri[3] = {good[0], good[1], good[2]};
+      tri[k] = bad;
+      EXPECT_EQ(raster::setupTriangle(tri, 64, 48, false, 0, s), raster::SetupResult::Degenerate)
+          << "vertex " << k << " = (" << bad.x << ", " << bad.y << ", " << bad.z << ", " << bad.w
+          << ")";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tessera
