@@ -54,6 +54,10 @@ bool screenRect(const FrameCamera& cam, const Vec3& centre_view, double r, Pixel
   rect.x1 = (nx1 + 1.0) * 0.5 * w + 1.0;
   rect.y0 = (1.0 - ny1) * 0.5 * h - 1.0;
   rect.y1 = (1.0 - ny0) * 0.5 * h + 1.0;
+  if (!(rect.x0 <= rect.x1 && rect.y0 <= rect.y1)) {  // NaN from a degenerate camera
+    rect = PixelRect{0.0, 0.0, w - 1.0, h - 1.0};     // conservative: anywhere
+    return true;
+  }
   return rect.x1 >= 0.0 && rect.y1 >= 0.0 && rect.x0 <= w - 1.0 && rect.y0 <= h - 1.0;
 }
 

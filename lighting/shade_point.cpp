@@ -76,6 +76,8 @@ Vec3 shadePoint(const SurfacePoint& sp, const LightSet& lights, const uint32_t* 
 
 float quantizeToonDiffuse(float diffuse, int bands) {
   if (bands <= 1) return diffuse > 0.0f ? 1.0f : 0.0f;
+  if (!(diffuse > 0.0f)) return 0.0f;  // also NaN, which must not reach the int conversion
+  if (diffuse >= 1.0f) return 1.0f;
   const int level = std::min(int(std::floor(diffuse * float(bands))), bands - 1);
   return float(std::max(level, 0)) / float(bands - 1);
 }

@@ -12,8 +12,10 @@ namespace {
 int sliceOf(const TileDepthBounds& b, float z) {
   const float range = b.z_max - b.z_min;
   if (!(range > 0.0f)) return 0;
-  const int k = int((z - b.z_min) / range * kDepthSlices);
-  return std::clamp(k, 0, kDepthSlices - 1);
+  // Clamped as a float: converting NaN or a huge value to int is undefined.
+  const float k = (z - b.z_min) / range * kDepthSlices;
+  if (!(k > 0.0f)) return 0;
+  return k >= float(kDepthSlices - 1) ? kDepthSlices - 1 : int(k);
 }
 
 }  // namespace
