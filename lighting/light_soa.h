@@ -1,7 +1,8 @@
-// The frame's point, spot and distant lights as structure-of-arrays, the
-// form the SIMD lighting kernel broadcasts from. Bytes per light: 24 floats
-// = 96 bytes (position, direction, attenuation, range and cone terms, three
-// colours) plus the type.
+// The frame's point, spot and distant lights in the form the SIMD lighting
+// kernel broadcasts from: one packed record of kPackedFloats floats per
+// light (128 bytes, two cache lines), every field at a fixed offset. One base
+// pointer serves every field; 25 separate arrays cost the kernel more
+// general registers than it has (measured: more spills, slower).
 #pragma once
 
 #include <cstdint>
@@ -13,31 +14,23 @@ namespace tessera {
 
 struct LightSoA {
   enum Kind : uint8_t { kPoint = 0, kSpot = 1, kDistant = 2 };
-  std::vector<uint8_t> kind;
-  std::vector<float> px, py, pz;        // position (point, spot)
-  std::vector<float> sx, sy, sz;        // direction s the light travels (spot, distant)
-  std::vector<float> att_a, att_b, att_c;
-  std::vector<float> inv_range2;        // 1/R^2; 0 without a range
-  std::vector<float> radius2;           // influence radius squared (inf for distant)
-  std::vector<float> cos_outer, inv_cone;  // cone = clamp((cos - cos_o) * inv_cone, 0, 1)^2
-  std::vector<uint8_t> hard_edged;
-  std::vector<float> exponent;
-  std::vector<float> ld_r, ld_g, ld_b, ls_r, ls_g, ls_b, la_r, la_g, la_b;
-
-  // The same fields packed per light, kPackedFloats floats each: what the
-  // kernel broadcasts from. One base pointer serves every field, where 25
-  // separate arrays cost the kernel more general registers than it has.
   enum Field {
-    kPx, kPy, kPz, kSx, kSy, kSz, kAttA, kAttB, kAttC, kInvRange2, kRadius2, kCosOuter,
-    kInvCone, kExponent, kLdR, kLdG, kLdB, kLsR, kLsG, kLsB, kLaR, kLaG, kLaB,
-    kKind,       // LightSoA::Kind as a float
+    kPx, kPy, kPz,        // position (point, spot)
+    kSx, kSy, kSz,        // direction s the light travels (spot, distant)
+    kAttA, kAttB, kAttC,  // attenuation
+    kInvRange2,           // 1/R^2; 0 without a range
+    kRadius2,             // influence radius squared (inf for distant)
+    kCosOuter, kInvCone,  // cone = clamp((cos - cos_o) * inv_cone, 0, 1)^2
+    kExponent,
+    kLdR, kLdG, kLdB, kLsR, kLsG, kLsB, kLaR, kLaG, kLaB,
+    kKind,       // Kind as a float
     kHardEdged,  // 1 or 0
     kFieldCount
   };
-  static constexpr int kPackedFloats = 32;  // 128 bytes: two cache lines
+  static constexpr int kPackedFloats = 32;
   std::vector<float> packed;
 
-  size_t size() const { return kind.size(); }
+  size_t size() const { return packed.size() / kPackedFloats; }
 };
 
 LightSoA makeLightSoA(const LightSet& lights);

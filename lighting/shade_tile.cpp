@@ -19,15 +19,7 @@ TESSERA_DECLARE_KERNEL(kernel_avx512)
 #endif
 #undef TESSERA_DECLARE_KERNEL
 
-LightSoAView viewOf(const LightSoA& s) {
-  return LightSoAView{s.kind.data(),     s.hard_edged.data(), s.px.data(),    s.py.data(),
-                      s.pz.data(),       s.sx.data(),         s.sy.data(),    s.sz.data(),
-                      s.att_a.data(),    s.att_b.data(),      s.att_c.data(), s.inv_range2.data(),
-                      s.radius2.data(),  s.cos_outer.data(),  s.inv_cone.data(),
-                      s.exponent.data(), s.ld_r.data(),       s.ld_g.data(),  s.ld_b.data(),
-                      s.ls_r.data(),     s.ls_g.data(),       s.ls_b.data(),  s.la_r.data(),
-                      s.la_g.data(),     s.la_b.data(),       s.packed.data()};
-}
+LightSoAView viewOf(const LightSoA& s) { return LightSoAView{s.packed.data()}; }
 
 std::string_view isaName(KernelIsa isa) {
   switch (isa) {

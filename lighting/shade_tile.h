@@ -38,13 +38,9 @@ struct alignas(64) TileShadingOutput {
   alignas(64) float a_r[kMaxTilePixels], a_g[kMaxTilePixels], a_b[kMaxTilePixels];
 };
 
-// Raw pointers into a LightSoA: all the kernels see (they are compiled with
+// What the kernels see of a LightSoA: a raw pointer (they are compiled with
 // wider instruction sets and must not instantiate library inline code).
 struct LightSoAView {
-  const uint8_t *kind, *hard_edged;
-  const float *px, *py, *pz, *sx, *sy, *sz, *att_a, *att_b, *att_c, *inv_range2, *radius2;
-  const float *cos_outer, *inv_cone, *exponent;
-  const float *ld_r, *ld_g, *ld_b, *ls_r, *ls_g, *ls_b, *la_r, *la_g, *la_b;
   const float* packed;  // LightSoA::packed
 };
 LightSoAView viewOf(const LightSoA& soa);
