@@ -14,15 +14,17 @@
 // during which only one of the two threads had work (gbuffer/pass_clock.h);
 // cpu_ms is the pass's thread CPU time summed over both threads, which stays
 // meaningful when other processes share the cores (wall time does not).
-// Frames reuse one GBufferPass (its bin arena) and one G-buffer. Variants:
-// FreshGBuffer allocates (and first touches) the 182 MB G-buffer every
-// frame, as a one-frame CLI run does; FreshBins bins into a fresh arena every
-// frame (renderGBuffer); Reference uses the per-pixel reference walk instead
+// Frames reuse one FrameGeometry, one GBufferPass (its bin arena) and one
+// G-buffer. Variants:
+// FreshGBuffer allocates (and first touches) the 182 MB G-buffer and the
+// vertex arrays every frame, as a one-frame CLI run does; FreshBins bins into
+// a fresh arena (renderGBuffer) from fresh vertex arrays every frame; Reference uses the per-pixel reference walk instead
 // of the SIMD kernel. bin_cpu_ms is binning's share of cpu_ms.
 //
 //   build/bench/tessera_bench_gbuffer --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 #include <string>
 
@@ -144,7 +146,7 @@ Scene largeOverdraw() {
   return s;
 }
 
-// How a frame gets its G-buffer and its bin arena.
+// What a frame allocates afresh (see the variants above).
 enum class Reuse { Both, FreshGBuffer, FreshBins };
 
 void runGBuffer(benchmark::State& state, const Scene& scene, Reuse reuse,
@@ -156,9 +158,10 @@ void runGBuffer(benchmark::State& state, const Scene& scene, Reuse reuse,
   GBuffer gbuffer;
   GBufferPass pass;  // keeps its bin arena from frame to frame
   GBufferPassStats last;
+  FrameGeometry geometry;  // the vertex stage's arrays, reused under Reuse::Both
   arena.execute([&] {  // warm-up: the G-buffer and the bins exist before the first timed frame
-    Expected<FrameGeometry> geometry = buildFrameGeometry(scene, camera);
-    pass.render(*geometry, camera, settings, gbuffer);
+    if (!buildFrameGeometry(scene, camera, geometry)) std::abort();
+    pass.render(geometry, camera, settings, gbuffer);
   });
   double vertex_ms = 0, alloc_ms = 0, bin_ms = 0, raster_ms = 0, single = 0, cpu_ms = 0;
   double walk_ms = 0, resolve_ms = 0, bin_cpu_ms = 0;
@@ -166,11 +169,12 @@ void runGBuffer(benchmark::State& state, const Scene& scene, Reuse reuse,
     if (reuse == Reuse::FreshGBuffer) gbuffer = GBuffer{};  // first touched again
     arena.execute([&] {
       const auto t0 = std::chrono::steady_clock::now();
-      Expected<FrameGeometry> geometry = buildFrameGeometry(scene, camera);
+      if (reuse != Reuse::Both) geometry = FrameGeometry{};
+      if (!buildFrameGeometry(scene, camera, geometry)) std::abort();
       vertex_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
                        .count();
-      last = reuse == Reuse::FreshBins ? renderGBuffer(*geometry, camera, settings, gbuffer)
-                                       : pass.render(*geometry, camera, settings, gbuffer);
+      last = reuse == Reuse::FreshBins ? renderGBuffer(geometry, camera, settings, gbuffer)
+                                       : pass.render(geometry, camera, settings, gbuffer);
     });
     alloc_ms += last.allocate_ms;
     bin_ms += last.bin_ms;

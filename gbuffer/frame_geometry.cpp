@@ -10,7 +10,29 @@
 
 namespace tessera {
 
+namespace {
+
+// Sizes v to n, or empties it when the frame does not use it. A vector that
+// already has n elements is left as it is: a frame that reuses the last
+// frame's arrays touches no new memory (at 250k triangles, page faults on
+// ~35 MB of fresh arrays cost more than the transform itself).
+template <class T> void sizeFor(std::vector<T>& v, bool used, size_t n) {
+  if (used) {
+    v.resize(n);
+  } else {
+    v.clear();
+  }
+}
+
+}  // namespace
+
 Expected<FrameGeometry> buildFrameGeometry(const Scene& scene, const FrameCamera& camera) {
+  FrameGeometry g;
+  if (Status s = buildFrameGeometry(scene, camera, g); !s) return s.error();
+  return g;
+}
+
+Status buildFrameGeometry(const Scene& scene, const FrameCamera& camera, FrameGeometry& g) {
   const size_t instance_count = scene.instances.size();
   std::vector<size_t> first_vertex(instance_count + 1, 0), first_prim(instance_count + 1, 0);
   for (size_t i = 0; i < instance_count; ++i) {
@@ -25,10 +47,10 @@ Expected<FrameGeometry> buildFrameGeometry(const Scene& scene, const FrameCamera
                          std::to_string(kPrimitiveMask));
   }
 
-  FrameGeometry g;
   g.materials = scene.materials;
   g.textures = scene.textures;
-  g.material_textures.resize(g.materials.size());
+  g.material_textures.assign(g.materials.size(), MaterialTextures{});
+  g.has_masked = false;
   bool textured = false;
   for (size_t m = 0; m < g.materials.size(); ++m) {
     const Material& mat = g.materials[m];
@@ -53,18 +75,20 @@ Expected<FrameGeometry> buildFrameGeometry(const Scene& scene, const FrameCamera
   // (texcoords) or from vertex colours.
   const bool texcoords = textured || g.has_masked;
   g.world_to_clip = glm::dmat4(camera.view_to_clip) * glm::dmat4(camera.world_to_view);
-  g.clip.resize(first_vertex.back());
-  g.world_position.resize(first_vertex.back());
-  g.world_normal.resize(first_vertex.back());
-  g.vertex_material.resize(first_vertex.back());
-  if (texcoords) {
-    g.texcoord0.resize(first_vertex.back());
-    g.texcoord1.resize(first_vertex.back());
-  }
-  if (colored) g.color.resize(first_vertex.back());
-  if (tangents) g.world_tangent.resize(first_vertex.back());
-  g.vertices.resize(3 * first_prim.back());
-  g.material.resize(first_prim.back());
+  const size_t vertex_count = first_vertex.back(), prim_count = first_prim.back();
+  sizeFor(g.clip, true, vertex_count);
+  sizeFor(g.world_position, true, vertex_count);
+  sizeFor(g.world_normal, true, vertex_count);
+  sizeFor(g.vertex_material, true, vertex_count);
+  sizeFor(g.texcoord0, texcoords, vertex_count);
+  sizeFor(g.texcoord1, texcoords, vertex_count);
+  sizeFor(g.color, colored, vertex_count);
+  sizeFor(g.world_tangent, tangents, vertex_count);
+  sizeFor(g.vertices, true, 3 * prim_count);
+  sizeFor(g.material, true, prim_count);
+  // The lighting stage refills these when Gouraud shading is asked for.
+  g.vertex_colour_front.clear();
+  g.vertex_colour_back.clear();
 
   tbb::parallel_for(size_t(0), instance_count, [&](size_t i) {
     const MeshInstance& inst = scene.instances[i];
@@ -128,7 +152,7 @@ Expected<FrameGeometry> buildFrameGeometry(const Scene& scene, const FrameCamera
                         }
                       });
   });
-  return g;
+  return {};
 }
 
 }  // namespace tessera

@@ -65,4 +65,10 @@ struct FrameGeometry {
 // G-buffer primitive id can hold.
 Expected<FrameGeometry> buildFrameGeometry(const Scene& scene, const FrameCamera& camera);
 
+// The same into `geometry`, reusing its arrays: a renderer drawing frame
+// after frame keeps one FrameGeometry (as it keeps a GBufferPass and a
+// GBuffer) and allocates nothing once the scene's size is steady. On error
+// `geometry` is left in an unspecified but valid state.
+Status buildFrameGeometry(const Scene& scene, const FrameCamera& camera, FrameGeometry& geometry);
+
 }  // namespace tessera

@@ -879,5 +879,45 @@ TEST(RasterBinning, FastRoundingEqualsLlround) {
   for (double d : values) ASSERT_EQ(raster::roundHalfAway(d), std::llround(d)) << d;
 }
 
+// A renderer keeps one FrameGeometry from frame to frame; building into one
+// that held another scene (bigger, with vertex colours and tangents) must
+// give exactly what a fresh build gives, stale optional arrays emptied.
+TEST(FrameGeometryReuse, BuildingIntoAUsedGeometryEqualsAFreshBuild) {
+  Scene coloured = RandomScene(9000, 12u);
+  for (Mesh& m : coloured.meshes) {
+    m.colors.assign(m.positions.size(), Vec4(0.5f, 0.25f, 1.0f, 1.0f));
+    m.tangents.assign(m.positions.size(), Vec4(1.0f, 0.0f, 0.0f, -1.0f));
+  }
+  const Scene plain = RandomScene(700, 13u);
+  const FrameCamera cam_c = makeFrameCamera(*coloured.camera, 200, 150);
+  const FrameCamera cam_p = makeFrameCamera(*plain.camera, 90, 70);
+  FrameGeometry reused;
+  const struct {
+    const Scene* scene;
+    const FrameCamera* camera;
+  } frames[] = {{&coloured, &cam_c}, {&plain, &cam_p}, {&coloured, &cam_c}, {&plain, &cam_p}};
+  for (const auto& f : frames) {
+    ASSERT_TRUE(bool(buildFrameGeometry(*f.scene, *f.camera, reused)));
+    Expected<FrameGeometry> fresh = buildFrameGeometry(*f.scene, *f.camera);
+    ASSERT_TRUE(bool(fresh));
+    EXPECT_EQ(reused.clip, fresh->clip);
+    EXPECT_EQ(reused.world_position, fresh->world_position);
+    EXPECT_EQ(reused.world_normal, fresh->world_normal);
+    EXPECT_EQ(reused.vertex_material, fresh->vertex_material);
+    EXPECT_EQ(reused.texcoord0, fresh->texcoord0);
+    EXPECT_EQ(reused.texcoord1, fresh->texcoord1);
+    EXPECT_EQ(reused.color, fresh->color);
+    EXPECT_EQ(reused.world_tangent, fresh->world_tangent);
+    EXPECT_EQ(reused.vertices, fresh->vertices);
+    EXPECT_EQ(reused.material, fresh->material);
+    EXPECT_EQ(reused.materials.size(), fresh->materials.size());
+    EXPECT_EQ(reused.material_textures.size(), fresh->material_textures.size());
+    EXPECT_EQ(reused.has_masked, fresh->has_masked);
+    EXPECT_TRUE(reused.vertex_colour_front.empty() && reused.vertex_colour_back.empty());
+    EXPECT_EQ(reused.world_to_clip, fresh->world_to_clip);
+  }
+  EXPECT_TRUE(reused.color.empty());  // the plain scene came last
+}
+
 }  // namespace
 }  // namespace tessera
