@@ -134,8 +134,17 @@ uint64_t walkTriangle(const TriangleSetup& s, const TileRect& rect, float* depth
 
 uint64_t rasterTriangles(const TriangleSetup* setups, const uint32_t* entries, size_t count,
                          const TileRect& rect, float* depth, uint32_t* visibility, int width) {
+  // A tile's setups are scattered through its chunk's array (they are in
+  // draw order over the whole image), so each one is a cache miss unless it
+  // is asked for ahead of use. 72 bytes can straddle two lines.
+  constexpr size_t kAhead = 8;
   uint64_t fragments = 0;
   for (size_t k = 0; k < count; ++k) {
+    if (k + kAhead < count) {
+      const char* next = reinterpret_cast<const char*>(setups + entries[k + kAhead]);
+      __builtin_prefetch(next);
+      __builtin_prefetch(next + sizeof(TriangleSetup) - 1);
+    }
     fragments += walkTriangle(setups[entries[k]], rect, depth, visibility, width);
   }
   return fragments;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iterator>
+#include <memory>
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -41,6 +43,9 @@ bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, c
 
 void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
                       bool gouraud, uint32_t vis, PrimitiveResolve& r) {
+  // Runs about once per visible triangle per tile: only what every pixel
+  // needs is computed here; the texture and vertex-colour inputs only for
+  // primitives that use them, the face normal only where a pixel needs it.
   r.visibility = vis;
   const uint32_t prim = primitiveOf(vis);
   const uint32_t* idx = &g.vertices[3 * size_t(prim)];
@@ -66,7 +71,6 @@ void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool pe
   r.n0 = g.world_normal[idx[0]];
   r.n1 = g.world_normal[idx[1]];
   r.n2 = g.world_normal[idx[2]];
-  r.face_normal = Vec3(glm::normalize(glm::cross(r.p1 - r.p0, r.p2 - r.p0)));
   const uint32_t mat = g.material[prim];
   r.material = &g.materials[mat];
   r.textures = &g.material_textures[mat];
@@ -78,41 +82,47 @@ void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool pe
     }
   }
   r.shaded = r.textures->textured || r.colored;
-  if (!g.texcoord0.empty()) {
-    for (int k = 0; k < 3; ++k) {
-      r.uv[0][k] = g.texcoord0[idx[k]];
-      r.uv[1][k] = g.texcoord1[idx[k]];
-    }
-  }
-  r.has_tangents = !g.world_tangent.empty();
-  if (r.has_tangents) {
-    for (int k = 0; k < 3; ++k) r.tangent[k] = g.world_tangent[idx[k]];
-  }
-  if (r.textures->normal.texture && !r.has_tangents) {
-    // A scene built in code without tangents: the triangle's own dP/du,
-    // with glTF's handedness (see core/texture_tangents.cpp).
-    const uint8_t set = r.textures->normal.texcoord;
-    const Vec3 e1f = Vec3(e1), e2f = Vec3(e2);
-    const Vec2 d1 = r.uv[set][1] - r.uv[set][0], d2 = r.uv[set][2] - r.uv[set][0];
-    const float det = d1.x * d2.y - d2.x * d1.y;
-    Vec4 t(1.0f, 0.0f, 0.0f, 1.0f);
-    if (std::fabs(det) > 0.0f && std::isfinite(det)) {
-      const Vec3 tu = (e1f * d2.y - e2f * d1.y) / det;
-      const Vec3 tv = (e2f * d1.x - e1f * d2.x) / det;
-      const Vec3 fn = glm::cross(e1f, e2f);
-      const float len = glm::length(tu);
-      if (len > 0.0f && std::isfinite(len))
-        t = Vec4(tu / len, glm::dot(glm::cross(fn, tu), tv) > 0.0f ? -1.0f : 1.0f);
-    }
-    r.tangent[0] = r.tangent[1] = r.tangent[2] = t;
-    r.has_tangents = true;
-  }
   if (gouraud) {
     const std::vector<Vec3>& c = isBackFace(vis) ? g.vertex_colour_back : g.vertex_colour_front;
     r.c0 = c[idx[0]];
     r.c1 = c[idx[1]];
     r.c2 = c[idx[2]];
   }
+  r.has_tangents = false;
+  if (!r.textures->textured) return;
+  if (!g.texcoord0.empty()) {
+    for (int k = 0; k < 3; ++k) {
+      r.uv[0][k] = g.texcoord0[idx[k]];
+      r.uv[1][k] = g.texcoord1[idx[k]];
+    }
+  }
+  if (!r.textures->normal.texture) return;
+  r.has_tangents = !g.world_tangent.empty();
+  if (r.has_tangents) {
+    for (int k = 0; k < 3; ++k) r.tangent[k] = g.world_tangent[idx[k]];
+    return;
+  }
+  // A scene built in code without tangents: the triangle's own dP/du, with
+  // glTF's handedness (see core/texture_tangents.cpp).
+  const uint8_t set = r.textures->normal.texcoord;
+  const Vec3 e1f = Vec3(e1), e2f = Vec3(e2);
+  const Vec2 d1 = r.uv[set][1] - r.uv[set][0], d2 = r.uv[set][2] - r.uv[set][0];
+  const float det = d1.x * d2.y - d2.x * d1.y;
+  Vec4 t(1.0f, 0.0f, 0.0f, 1.0f);
+  if (std::fabs(det) > 0.0f && std::isfinite(det)) {
+    const Vec3 tu = (e1f * d2.y - e2f * d1.y) / det;
+    const Vec3 tv = (e2f * d1.x - e1f * d2.x) / det;
+    const Vec3 fn = glm::cross(e1f, e2f);
+    const float len = glm::length(tu);
+    if (len > 0.0f && std::isfinite(len))
+      t = Vec4(tu / len, glm::dot(glm::cross(fn, tu), tv) > 0.0f ? -1.0f : 1.0f);
+  }
+  r.tangent[0] = r.tangent[1] = r.tangent[2] = t;
+  r.has_tangents = true;
+}
+
+Vec3 PrimitiveResolve::faceNormal() const {
+  return Vec3(glm::normalize(glm::cross(p1 - p0, p2 - p0)));
 }
 
 namespace {
@@ -249,7 +259,73 @@ void texturedSurface(const PrimitiveResolve& pr, const UvFootprint& fp, const DV
   }
 }
 
-constexpr size_t kPrimitiveCacheSize = 64;  // a tile row's worth of tiny triangles
+// The primitives a tile's pixels show, prepared once each: a 64x64 tile of
+// tiny triangles shows several hundred, and a pixel row's triangles come
+// back in the next rows, so the cache holds a whole tile's worth (direct
+// mapped by primitive id: neighbouring triangles of a mesh do not collide).
+// One per thread (about 0.4 MB, too big for a task's stack), emptied at the
+// start of every tile: ids of another frame name other triangles.
+class PrimitiveCache {
+ public:
+  static constexpr size_t kSize = 1024;
+  void clear() { std::fill(std::begin(key_), std::end(key_), kNoPrimitive); }
+  PrimitiveResolve& get(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
+                        bool gouraud, uint32_t vis) {
+    const size_t slot = primitiveOf(vis) % kSize;
+    PrimitiveResolve& pr = entry_[slot];
+    if (key_[slot] != vis) {
+      preparePrimitive(g, camera, perspective, gouraud, vis, pr);
+      key_[slot] = vis;
+    }
+    return pr;
+  }
+  // Prepares every primitive the pixels of rect show, before any pixel asks:
+  // the preparations do not depend on one another, so their cache misses
+  // on the vertex arrays overlap (and are prefetched) instead of stalling
+  // the pixel loop one after another. Two primitives that share a slot are
+  // both prepared; get() prepares the evicted one again where it is used.
+  void prepareTile(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
+                   bool gouraud, const uint32_t* visibility, size_t stride, const TileRect& rect) {
+    pending_.clear();
+    for (int y = rect.y0; y < rect.y1; ++y) {
+      const uint32_t* row = visibility + size_t(y) * stride;
+      for (int x = rect.x0; x < rect.x1; ++x) {
+        const uint32_t vis = row[x];
+        if (!isCovered(vis)) continue;
+        const size_t slot = primitiveOf(vis) % kSize;
+        if (key_[slot] == vis) continue;
+        key_[slot] = vis;
+        pending_.push_back(vis);
+      }
+    }
+    const size_t n = pending_.size();
+    const uint32_t* const vertices = g.vertices.data();
+    constexpr size_t kIndexAhead = 16, kVertexAhead = 8;
+    for (size_t k = 0; k < n; ++k) {
+      if (k + kIndexAhead < n) __builtin_prefetch(vertices + 3 * size_t(primitiveOf(pending_[k + kIndexAhead])));
+      if (k + kVertexAhead < n) {
+        const uint32_t* idx = vertices + 3 * size_t(primitiveOf(pending_[k + kVertexAhead]));
+        for (int v = 0; v < 3; ++v) {
+          __builtin_prefetch(&g.world_position[idx[v]]);
+          __builtin_prefetch(&g.world_normal[idx[v]]);
+        }
+      }
+      const uint32_t vis = pending_[k];
+      preparePrimitive(g, camera, perspective, gouraud, vis, entry_[primitiveOf(vis) % kSize]);
+    }
+    // Where primitives share a slot, the key left by the scan is the last
+    // one pushed, which is also the last one prepared.
+  }
+  static PrimitiveCache& forThisThread() {
+    thread_local std::unique_ptr<PrimitiveCache> cache = std::make_unique<PrimitiveCache>();
+    return *cache;
+  }
+
+ private:
+  uint32_t key_[kSize];  // the visibility each entry was prepared for
+  PrimitiveResolve entry_[kSize];
+  std::vector<uint32_t> pending_;  // prepareTile's list, kept for its capacity
+};
 
 
 // One row segment of every plane, resolved here in cache, then streamed to
@@ -321,7 +397,9 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   const PlanePointers out(stage);
   const int plane_count = gouraud ? kPlaneCount : kPlaneCount - 3;
   const uint32_t* const visibility = gb.visibility.data();
-  PrimitiveResolve cache[kPrimitiveCacheSize];
+  PrimitiveCache& cache = PrimitiveCache::forThisThread();
+  cache.clear();
+  cache.prepareTile(g, camera, perspective, gouraud, visibility, size_t(gb.width), rect);
   const DVec3 eye(camera.eye), f(camera.forward), r(camera.right), u(camera.up);
   const ImagePlane image_plane(camera);
   const Vec3 zero(0.0f);
@@ -348,8 +426,7 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
           if (gouraud) put3(out.gouraud, p, zero);
           continue;
         }
-        PrimitiveResolve& pr = cache[primitiveOf(vis) % kPrimitiveCacheSize];
-        if (pr.visibility != vis) preparePrimitive(g, camera, perspective, gouraud, vis, pr);
+        const PrimitiveResolve& pr = cache.get(g, camera, perspective, gouraud, vis);
 
         const double ndc_x = 2.0 * (x + 0.5) / camera.width - 1.0;
         const double a = ndc_x * camera.half_width;
@@ -373,13 +450,13 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
         if (len > 0.0f && std::isfinite(len)) {
           n /= len;
         } else {  // opposite vertex normals cancel: fall back to the face normal
-          n = pr.face_normal;
+          n = pr.faceNormal();
         }
         const Material& m = *pr.material;
         Surface surface{m.ambient, m.diffuse, m.specular, m.emission, m.shininess};
         if (pr.shaded) {
-          UvFootprint fp;
-          uvFootprint(pr, image_plane, a, b, bary, fp);
+          UvFootprint fp{};
+          if (pr.textures->textured) uvFootprint(pr, image_plane, a, b, bary, fp);
           texturedSurface(pr, fp, bary, n, surface);
         }
         if (isBackFace(vis)) n = -n;  // two-sided lighting: face the viewer

@@ -61,17 +61,20 @@ struct PrimitiveResolve {
   DVec3 det_v, b1_v, b2_v;   // perspective: dot with d; orthographic: dot with tv
   double inv_det = 0.0;      // orthographic only
   Vec3 n0, n1, n2;           // vertex normals
-  Vec3 face_normal;          // the fallback where the vertex normals cancel
   const Material* material = nullptr;
   Vec3 c0{0.0f}, c1{0.0f}, c2{0.0f};  // Gouraud colours of the drawn side
   // Textures and vertex colours (frame_geometry's MaterialTextures).
   const MaterialTextures* textures = nullptr;
   bool colored = false;       // some vertex colour is not white
   bool shaded = false;        // textured or colored: the coefficients vary per pixel
+  // Filled only for textured materials (uv) and normal-mapped ones (tangent).
   bool has_tangents = false;
   Vec2 uv[2][3];              // TEXCOORD_0 and _1 of the three vertices
-  Vec4 color[3];              // COLOR_0
+  Vec4 color[3];              // COLOR_0 (when the frame has vertex colours)
   Vec4 tangent[3];            // world tangents
+
+  // The fallback where the interpolated vertex normals cancel.
+  Vec3 faceNormal() const;
 };
 
 
