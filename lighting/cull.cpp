@@ -9,9 +9,17 @@
 namespace tessera {
 namespace {
 
-// Lights per binning task: large enough that per-chunk bookkeeping (one
-// counter per tile) stays small next to the binning itself.
-constexpr size_t kLightsPerChunk = 8192;
+// Lights are binned in chunks, in parallel. The chunking depends on the
+// light count only (never on the thread count), so the lists do not either.
+// Enough chunks that a few thousand lights keep both threads busy, few
+// enough that the per-chunk bookkeeping (a counter per tile, merged per
+// tile) stays small next to the binning.
+constexpr size_t kMaxLightChunks = 16;
+constexpr size_t kMinLightsPerChunk = 256;
+
+size_t lightsPerChunk(size_t n) {
+  return std::max(kMinLightsPerChunk, (n + kMaxLightChunks - 1) / kMaxLightChunks);
+}
 
 struct PixelRect {
   double x0, y0, x1, y1;  // pixels, inclusive bounds of where the sphere can project
@@ -115,12 +123,13 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
     return out;
   }
   const size_t tiles = size_t(grid.count());
-  const size_t chunk_count = (n + kLightsPerChunk - 1) / kLightsPerChunk;
+  const size_t per_chunk = lightsPerChunk(n);
+  const size_t chunk_count = (n + per_chunk - 1) / per_chunk;
   std::vector<ChunkLists> chunks(chunk_count);
 
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
     std::vector<uint32_t> pair_tile, pair_light;
-    const size_t first = c * kLightsPerChunk, last = std::min(n, first + kLightsPerChunk);
+    const size_t first = c * per_chunk, last = std::min(n, first + per_chunk);
     for (size_t i = first; i < last; ++i) {
       const LightBound b = lightBound(set.lights[i]);
       int tx0 = 0, ty0 = 0, tx1 = grid.tiles_x - 1, ty1 = grid.tiles_y - 1;
@@ -161,11 +170,12 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
 
   // Merge the chunks tile by tile, in chunk order.
   out.offsets.assign(tiles + 1, 0);
-  for (size_t t = 0; t < tiles; ++t) {
-    size_t count = 0;
+  tbb::parallel_for(size_t(0), tiles, [&](size_t t) {
+    uint32_t count = 0;
     for (const ChunkLists& cl : chunks) count += cl.offsets[t + 1] - cl.offsets[t];
-    out.offsets[t + 1] = out.offsets[t] + uint32_t(count);
-  }
+    out.offsets[t + 1] = count;
+  });
+  for (size_t t = 0; t < tiles; ++t) out.offsets[t + 1] += out.offsets[t];
   out.lights.resize(out.offsets[tiles]);
   tbb::parallel_for(size_t(0), tiles, [&](size_t t) {
     uint32_t* dst = out.lights.data() + out.offsets[t];
