@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <memory>
 
 #include <tbb/enumerable_thread_specific.h>
@@ -45,57 +46,114 @@ void writePixel(RgbaImage& out, size_t p, const Vec3& c) {
 struct TileScratch {
   TileShadingInput in;
   TileShadingOutput out;
-  size_t pixel[kMaxTilePixels];  // image index of scratch slot i (covered pixels only)
+  TileMaterial material;
+  TileColour colour;
+  // The tile's covered pixels as runs along its rows: image index, scratch
+  // index, length. Covered pixels mostly come in whole tile rows, so the
+  // gather and the write-back are row copies, not pixel-by-pixel moves.
+  struct Run {
+    size_t image;
+    int slot, length;
+  };
+  Run runs[kMaxTilePixels];
 };
 
-void shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const LightSet& lights,
-                   const LightSoA& soa, const ShadingSettings& settings,
-                   const LightingOptions& options, int x0, int y0, int x1, int y1,
-                   const uint32_t* ids, size_t count, TileScratch& s, RgbaImage& out) {
+inline void copyRun(const Plane<float>& plane, size_t p, int length, float* dst) {
+  std::memcpy(dst, plane.data() + p, size_t(length) * sizeof(float));
+}
+
+// Shades one tile with the SIMD kernels and writes every pixel of it
+// (background: transparent black, no lights). Returns the covered pixels.
+uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const LightSet& lights,
+                       const LightSoA& soa, const ShadingSettings& settings,
+                       const LightingOptions& options, int x0, int y0, int x1, int y1,
+                       const uint32_t* ids, size_t count, TileScratch& s, RgbaImage& out,
+                       Plane<float>* light_count) {
+  int n = 0, run_count = 0;
+  for (int y = y0; y < y1; ++y) {
+    const size_t row = gb.index(0, y);
+    const uint32_t* const vis = gb.visibility.data() + row;
+    for (int x = x0; x < x1;) {
+      if (!isCovered(vis[x])) {
+        const size_t p = row + size_t(x);
+        out.r[p] = out.g[p] = out.b[p] = out.a[p] = 0.0f;
+        if (light_count) (*light_count)[p] = 0.0f;
+        ++x;
+        continue;
+      }
+      int end = x + 1;
+      while (end < x1 && isCovered(vis[end])) ++end;
+      s.runs[run_count++] = TileScratch::Run{row + size_t(x), n, end - x};
+      n += end - x;
+      x = end;
+    }
+  }
+  if (n == 0) return 0;
+
   // Gather the covered pixels, padded to a whole number of widest vectors.
   const float alpha_scale =
       settings.specular == SpecularModel::BlinnPhong ? settings.blinn_scale : 1.0f;
-  int n = 0;
-  for (int y = y0; y < y1; ++y) {
-    for (int x = x0; x < x1; ++x) {
-      const size_t p = gb.index(x, y);
-      if (!isCovered(gb.visibility[p])) continue;
-      const Vec3 pos = gb.position.get(p), v = camera.viewDirection(pos);
-      s.in.px[n] = pos.x;
-      s.in.py[n] = pos.y;
-      s.in.pz[n] = pos.z;
-      s.in.nx[n] = gb.normal.x[p];
-      s.in.ny[n] = gb.normal.y[p];
-      s.in.nz[n] = gb.normal.z[p];
-      s.in.vx[n] = v.x;
-      s.in.vy[n] = v.y;
-      s.in.vz[n] = v.z;
-      s.in.alpha[n] = alpha_scale * gb.shininess[p];
-      s.pixel[n++] = p;
-    }
+  TileShadingInput& in = s.in;
+  TileMaterial& m = s.material;
+  for (int r = 0; r < run_count; ++r) {
+    const TileScratch::Run& run = s.runs[r];
+    const size_t p = run.image;
+    const int k = run.slot, len = run.length;
+    copyRun(gb.position.x, p, len, in.px + k);
+    copyRun(gb.position.y, p, len, in.py + k);
+    copyRun(gb.position.z, p, len, in.pz + k);
+    copyRun(gb.normal.x, p, len, in.nx + k);
+    copyRun(gb.normal.y, p, len, in.ny + k);
+    copyRun(gb.normal.z, p, len, in.nz + k);
+    copyRun(gb.ka.x, p, len, m.ka_r + k);
+    copyRun(gb.ka.y, p, len, m.ka_g + k);
+    copyRun(gb.ka.z, p, len, m.ka_b + k);
+    copyRun(gb.kd.x, p, len, m.kd_r + k);
+    copyRun(gb.kd.y, p, len, m.kd_g + k);
+    copyRun(gb.kd.z, p, len, m.kd_b + k);
+    copyRun(gb.ks.x, p, len, m.ks_r + k);
+    copyRun(gb.ks.y, p, len, m.ks_g + k);
+    copyRun(gb.ks.z, p, len, m.ks_b + k);
+    copyRun(gb.ke.x, p, len, m.ke_r + k);
+    copyRun(gb.ke.y, p, len, m.ke_g + k);
+    copyRun(gb.ke.z, p, len, m.ke_b + k);
+    const float* const shininess = gb.shininess.data() + p;
+    for (int i = 0; i < len; ++i) in.alpha[k + i] = alpha_scale * shininess[i];
+    if (light_count) std::fill_n(light_count->data() + p, len, float(count));
   }
-  if (n == 0) return;
   const int padded = (n + kTileBlock - 1) / kTileBlock * kTileBlock;
   for (int i = n; i < padded; ++i) {  // inert lanes: finite values, results unused
-    s.in.px[i] = s.in.py[i] = s.in.pz[i] = 0.0f;
-    s.in.nx[i] = s.in.ny[i] = 0.0f;
-    s.in.nz[i] = 1.0f;
-    s.in.vx[i] = s.in.vy[i] = 0.0f;
-    s.in.vz[i] = 1.0f;
-    s.in.alpha[i] = 1.0f;
+    in.px[i] = in.py[i] = in.pz[i] = 0.0f;
+    in.nx[i] = in.ny[i] = 0.0f;
+    in.nz[i] = 1.0f;
+    in.alpha[i] = 1.0f;
+    m.ka_r[i] = m.ka_g[i] = m.ka_b[i] = m.kd_r[i] = m.kd_g[i] = m.kd_b[i] = 0.0f;
+    m.ks_r[i] = m.ks_g[i] = m.ks_b[i] = m.ke_r[i] = m.ke_g[i] = m.ke_b[i] = 0.0f;
   }
-  s.in.count = padded;
+  in.count = padded;
+  if (camera.camera.projection == ProjectionType::Orthographic) {
+    const Vec3 v = -camera.forward;
+    std::fill_n(in.vx, padded, v.x);
+    std::fill_n(in.vy, padded, v.y);
+    std::fill_n(in.vz, padded, v.z);
+  } else {
+    const float eye[3] = {camera.eye.x, camera.eye.y, camera.eye.z};
+    tileViewVectors(options.isa, eye, in);
+  }
   const KernelOptions ko{settings.specular, lights.ambient_mode == AmbientMode::OpenGL};
-  shadeTileKernel(options.isa, ko, s.in, soa, ids, count, s.out);
+  shadeTileKernel(options.isa, ko, in, soa, ids, count, s.out);
+  const float ambient[3] = {lights.ambient.x, lights.ambient.y, lights.ambient.z};
+  composeTile(options.isa, ambient, m, s.out, padded, s.colour);
 
-  for (int i = 0; i < n; ++i) {
-    const size_t p = s.pixel[i];
-    const Vec3 ka = gb.ka.get(p), kd = gb.kd.get(p), ks = gb.ks.get(p);
-    const Vec3 ambient = lights.ambient + Vec3(s.out.a_r[i], s.out.a_g[i], s.out.a_b[i]);
-    const Vec3 c = gb.ke.get(p) + ka * ambient + kd * Vec3(s.out.d_r[i], s.out.d_g[i], s.out.d_b[i]) +
-                   ks * Vec3(s.out.s_r[i], s.out.s_g[i], s.out.s_b[i]);
-    writePixel(out, p, c);
+  for (int r = 0; r < run_count; ++r) {
+    const TileScratch::Run& run = s.runs[r];
+    const size_t bytes = size_t(run.length) * sizeof(float);
+    std::memcpy(out.r.data() + run.image, s.colour.r + run.slot, bytes);
+    std::memcpy(out.g.data() + run.image, s.colour.g + run.slot, bytes);
+    std::memcpy(out.b.data() + run.image, s.colour.b + run.slot, bytes);
+    std::fill_n(out.a.data() + run.image, run.length, 1.0f);
   }
+  return uint64_t(n);
 }
 
 }  // namespace
@@ -127,7 +185,15 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
     const int x1 = std::min(gb.width, x0 + grid.tile), y1 = std::min(gb.height, y0 + grid.tile);
     const uint32_t* ids = lists.begin(tile);
     const size_t count = lists.count(tile);
-    uint64_t tile_covered = 0;
+    if (!options.toon && options.path == LightingPath::Simd) {
+      const uint64_t tile_covered = shadeTileSimd(gb, camera, lights, soa, settings, options, x0,
+                                                  y0, x1, y1, ids, count, *scratch.local(), out,
+                                                  light_count);
+      covered += tile_covered;
+      evaluations += tile_covered * count;
+      return;
+    }
+    uint64_t tile_covered = 0;  // the exact scalar paths, pixel by pixel
     for (int y = y0; y < y1; ++y) {
       for (int x = x0; x < x1; ++x) {
         const size_t p = gb.index(x, y);
@@ -140,14 +206,10 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
         if (light_count) (*light_count)[p] = float(count);
         if (options.toon) {
           writePixel(out, p, shadePointToon(surfaceAt(gb, camera, p), lights, ids, count, settings));
-        } else if (options.path == LightingPath::Reference) {
+        } else {
           writePixel(out, p, shadePoint(surfaceAt(gb, camera, p), lights, ids, count, settings));
         }
       }
-    }
-    if (!options.toon && options.path == LightingPath::Simd && tile_covered > 0) {
-      shadeTileSimd(gb, camera, lights, soa, settings, options, x0, y0, x1, y1, ids, count,
-                    *scratch.local(), out);
     }
     covered += tile_covered;
     evaluations += tile_covered * count;

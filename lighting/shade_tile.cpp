@@ -9,6 +9,9 @@ namespace tessera {
   namespace ns {                                                                            \
   void shadeTile(const KernelOptions&, const TileShadingInput&, const LightSoAView&,        \
                  const uint32_t*, size_t, TileShadingOutput&);                              \
+  void viewVectors(const float*, TileShadingInput&);                                        \
+  void compose(const float*, const TileMaterial&, const TileShadingOutput&, int,            \
+               TileColour&);                                                                \
   }
 TESSERA_DECLARE_KERNEL(kernel_scalar)
 #if TESSERA_HAVE_AVX2
@@ -75,6 +78,31 @@ void shadeTileKernel(KernelIsa isa, const KernelOptions& options, const TileShad
     default:
       kernel_scalar::shadeTile(options, in, view, lights, light_count, out);
       return;
+  }
+}
+
+void tileViewVectors(KernelIsa isa, const float eye[3], TileShadingInput& in) {
+  switch (isa) {
+#if TESSERA_HAVE_AVX512
+    case KernelIsa::Avx512: kernel_avx512::viewVectors(eye, in); return;
+#endif
+#if TESSERA_HAVE_AVX2
+    case KernelIsa::Avx2: kernel_avx2::viewVectors(eye, in); return;
+#endif
+    default: kernel_scalar::viewVectors(eye, in); return;
+  }
+}
+
+void composeTile(KernelIsa isa, const float ambient[3], const TileMaterial& m,
+                 const TileShadingOutput& sums, int count, TileColour& colour) {
+  switch (isa) {
+#if TESSERA_HAVE_AVX512
+    case KernelIsa::Avx512: kernel_avx512::compose(ambient, m, sums, count, colour); return;
+#endif
+#if TESSERA_HAVE_AVX2
+    case KernelIsa::Avx2: kernel_avx2::compose(ambient, m, sums, count, colour); return;
+#endif
+    default: kernel_scalar::compose(ambient, m, sums, count, colour); return;
   }
 }
 

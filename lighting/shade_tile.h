@@ -38,6 +38,18 @@ struct alignas(64) TileShadingOutput {
   alignas(64) float a_r[kMaxTilePixels], a_g[kMaxTilePixels], a_b[kMaxTilePixels];
 };
 
+// A tile's material coefficients (gathered like TileShadingInput) and the
+// colour composed from them, for the same pixels.
+struct alignas(64) TileMaterial {
+  alignas(64) float ka_r[kMaxTilePixels], ka_g[kMaxTilePixels], ka_b[kMaxTilePixels];
+  alignas(64) float kd_r[kMaxTilePixels], kd_g[kMaxTilePixels], kd_b[kMaxTilePixels];
+  alignas(64) float ks_r[kMaxTilePixels], ks_g[kMaxTilePixels], ks_b[kMaxTilePixels];
+  alignas(64) float ke_r[kMaxTilePixels], ke_g[kMaxTilePixels], ke_b[kMaxTilePixels];
+};
+struct alignas(64) TileColour {
+  alignas(64) float r[kMaxTilePixels], g[kMaxTilePixels], b[kMaxTilePixels];
+};
+
 // What the kernels see of a LightSoA: a raw pointer (they are compiled with
 // wider instruction sets and must not instantiate library inline code).
 struct LightSoAView {
@@ -61,5 +73,14 @@ struct KernelOptions {
 void shadeTileKernel(KernelIsa isa, const KernelOptions& options, const TileShadingInput& in,
                      const LightSoA& soa, const uint32_t* lights, size_t light_count,
                      TileShadingOutput& out);
+
+// in.vx/vy/vz of in.count pixels: the unit vector from each pixel's position
+// towards eye (a perspective camera's view vector).
+void tileViewVectors(KernelIsa isa, const float eye[3], TileShadingInput& in);
+
+// colour = ke + ka (ambient + A) + kd D + ks S for count pixels (a multiple
+// of kTileBlock), the sums D, S, A from the kernel.
+void composeTile(KernelIsa isa, const float ambient[3], const TileMaterial& m,
+                 const TileShadingOutput& sums, int count, TileColour& colour);
 
 }  // namespace tessera

@@ -181,4 +181,38 @@ void shadeTile(const KernelOptions& options, const TileShadingInput& in, const L
   }
 }
 
+void viewVectors(const float* eye, TileShadingInput& in) {
+  using F = typename V::F;
+  const F ex = V::set1(eye[0]), ey = V::set1(eye[1]), ez = V::set1(eye[2]);
+  for (int i = 0; i < in.count; i += V::kWidth) {
+    const F x = ex - V::load(in.px + i), y = ey - V::load(in.py + i), z = ez - V::load(in.pz + i);
+    // The eye is never on a visible surface (it is in front of the near
+    // plane); the floor only keeps inert padding lanes finite.
+    const F inv = V::rsqrt(V::max(V::fma(x, x, V::fma(y, y, z * z)), V::set1(1e-30f)));
+    V::store(in.vx + i, x * inv);
+    V::store(in.vy + i, y * inv);
+    V::store(in.vz + i, z * inv);
+  }
+}
+
+void compose(const float* ambient, const TileMaterial& m, const TileShadingOutput& o, int count,
+             TileColour& c) {
+  using F = typename V::F;
+  const F la_r = V::set1(ambient[0]), la_g = V::set1(ambient[1]), la_b = V::set1(ambient[2]);
+  for (int i = 0; i < count; i += V::kWidth) {
+    V::store(c.r + i, V::fma(V::load(m.ks_r + i), V::load(o.s_r + i),
+                             V::fma(V::load(m.kd_r + i), V::load(o.d_r + i),
+                                    V::fma(V::load(m.ka_r + i), la_r + V::load(o.a_r + i),
+                                           V::load(m.ke_r + i)))));
+    V::store(c.g + i, V::fma(V::load(m.ks_g + i), V::load(o.s_g + i),
+                             V::fma(V::load(m.kd_g + i), V::load(o.d_g + i),
+                                    V::fma(V::load(m.ka_g + i), la_g + V::load(o.a_g + i),
+                                           V::load(m.ke_g + i)))));
+    V::store(c.b + i, V::fma(V::load(m.ks_b + i), V::load(o.s_b + i),
+                             V::fma(V::load(m.kd_b + i), V::load(o.d_b + i),
+                                    V::fma(V::load(m.ka_b + i), la_b + V::load(o.a_b + i),
+                                           V::load(m.ke_b + i)))));
+  }
+}
+
 }  // namespace tessera::TESSERA_KERNEL_NS

@@ -1,7 +1,9 @@
 // The SIMD lighting kernel against the exact scalar reference, and the fast
 // exp2/log2/pow it uses against the C library.
 #include <cmath>
+#include <cstdio>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -109,6 +111,54 @@ TEST(ShadeTile, PartialTilesAtTheImageEdgeAreShaded) {
   shadeGBuffer(ls.gbuffer, ls.camera, lights, ShadingSettings{}, reference, want);
   shadeGBuffer(ls.gbuffer, ls.camera, lights, ShadingSettings{}, LightingOptions{}, got);
   expectImagesClose(got, want, 1e-3, 1e-5);
+}
+
+// The gather's helpers against their definitions, for every kernel built:
+// the view vector normalize(eye - p) and ke + ka (La + A) + kd D + ks S.
+TEST(ShadeTile, ViewVectorsAndCompositionMatchTheirFormulas) {
+  std::mt19937 rng(21u);
+  std::uniform_real_distribution<float> u(-50.0f, 50.0f), c(0.0f, 2.0f);
+  static TileShadingInput in;
+  static TileShadingOutput sums;
+  static TileMaterial m;
+  static TileColour colour;
+  in.count = kMaxTilePixels;
+  for (int i = 0; i < kMaxTilePixels; ++i) {
+    in.px[i] = u(rng), in.py[i] = u(rng), in.pz[i] = u(rng);
+    float* fields[] = {&sums.d_r[i], &sums.d_g[i], &sums.d_b[i], &sums.s_r[i], &sums.s_g[i],
+                       &sums.s_b[i], &sums.a_r[i], &sums.a_g[i], &sums.a_b[i], &m.ka_r[i],
+                       &m.ka_g[i], &m.ka_b[i], &m.kd_r[i], &m.kd_g[i], &m.kd_b[i], &m.ks_r[i],
+                       &m.ks_g[i], &m.ks_b[i], &m.ke_r[i], &m.ke_g[i], &m.ke_b[i]};
+    for (float* f : fields) *f = c(rng);
+  }
+  const float eye[3] = {3.0f, -7.0f, 120.0f}, ambient[3] = {0.1f, 0.2f, 0.3f};
+  for (KernelIsa isa : {KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512}) {
+    if (!kernelAvailable(isa)) {
+      std::printf("skipping %s: not built or not supported by this CPU\n",
+                  std::string(isaName(isa)).c_str());
+      continue;
+    }
+    tileViewVectors(isa, eye, in);
+    composeTile(isa, ambient, m, sums, in.count, colour);
+    for (int i = 0; i < kMaxTilePixels; ++i) {
+      const glm::dvec3 d = glm::normalize(glm::dvec3(eye[0] - double(in.px[i]),
+                                                     eye[1] - double(in.py[i]),
+                                                     eye[2] - double(in.pz[i])));
+      ASSERT_NEAR(in.vx[i], d.x, 1e-6) << isaName(isa) << " pixel " << i;
+      ASSERT_NEAR(in.vy[i], d.y, 1e-6) << isaName(isa) << " pixel " << i;
+      ASSERT_NEAR(in.vz[i], d.z, 1e-6) << isaName(isa) << " pixel " << i;
+      const double want[3] = {
+          double(m.ke_r[i]) + double(m.ka_r[i]) * (ambient[0] + double(sums.a_r[i])) +
+              double(m.kd_r[i]) * sums.d_r[i] + double(m.ks_r[i]) * sums.s_r[i],
+          double(m.ke_g[i]) + double(m.ka_g[i]) * (ambient[1] + double(sums.a_g[i])) +
+              double(m.kd_g[i]) * sums.d_g[i] + double(m.ks_g[i]) * sums.s_g[i],
+          double(m.ke_b[i]) + double(m.ka_b[i]) * (ambient[2] + double(sums.a_b[i])) +
+              double(m.kd_b[i]) * sums.d_b[i] + double(m.ks_b[i]) * sums.s_b[i]};
+      const float got[3] = {colour.r[i], colour.g[i], colour.b[i]};
+      for (int ch = 0; ch < 3; ++ch)
+        ASSERT_NEAR(got[ch], want[ch], 1e-6 * want[ch] + 1e-7) << isaName(isa) << " pixel " << i;
+    }
+  }
 }
 
 }  // namespace
