@@ -7,6 +7,9 @@
 #include <iterator>
 #include <memory>
 
+#include "core/cpu_features.h"
+
+
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
@@ -259,72 +262,99 @@ void texturedSurface(const PrimitiveResolve& pr, const UvFootprint& fp, const DV
   }
 }
 
-// The primitives a tile's pixels show, prepared once each: a 64x64 tile of
-// tiny triangles shows several hundred, and a pixel row's triangles come
-// back in the next rows, so the cache holds a whole tile's worth (direct
-// mapped by primitive id: neighbouring triangles of a mesh do not collide).
-// One per thread (about 0.4 MB, too big for a task's stack), emptied at the
-// start of every tile: ids of another frame name other triangles.
-class PrimitiveCache {
+// The primitives a tile's pixels show, each prepared once, and for every
+// pixel of the tile the index of its primitive's entry. A 64x64 tile of
+// tiny triangles shows several hundred primitives whose ids span thousands
+// (a sphere's rings), so a cache indexed by id modulo its size thrashed
+// (measured: 2.2 preparations per visible primitive and tile, plus as many
+// again on conflicts); an open-addressing table finds each distinct
+// primitive once. One per thread, reused from tile to tile: a stamp per
+// tile marks the table's live slots, so nothing is cleared.
+class TilePrimitives {
  public:
-  static constexpr size_t kSize = 1024;
-  void clear() { std::fill(std::begin(key_), std::end(key_), kNoPrimitive); }
-  PrimitiveResolve& get(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
-                        bool gouraud, uint32_t vis) {
-    const size_t slot = primitiveOf(vis) % kSize;
-    PrimitiveResolve& pr = entry_[slot];
-    if (key_[slot] != vis) {
-      preparePrimitive(g, camera, perspective, gouraud, vis, pr);
-      key_[slot] = vis;
+  // Scans rect's visibility, numbers its distinct primitives in first-seen
+  // order and prepares them (the preparations are independent, so their
+  // cache misses on the vertex arrays overlap, and are prefetched).
+  void prepare(const FrameGeometry& g, const FrameCamera& camera, bool perspective, bool gouraud,
+               const uint32_t* visibility, size_t stride, const TileRect& rect) {
+    const int w = rect.x1 - rect.x0, h = rect.y1 - rect.y0;
+    const size_t pixels = size_t(w) * size_t(h);
+    if (index_.size() < pixels) index_.resize(pixels);
+    size_t table_size = 64;
+    while (table_size < 2 * pixels) table_size *= 2;  // load factor at most 1/2
+    if (table_.size() != table_size) {
+      table_.assign(table_size, Slot{});
+      stamp_ = 0;
     }
-    return pr;
-  }
-  // Prepares every primitive the pixels of rect show, before any pixel asks:
-  // the preparations do not depend on one another, so their cache misses
-  // on the vertex arrays overlap (and are prefetched) instead of stalling
-  // the pixel loop one after another. Two primitives that share a slot are
-  // both prepared; get() prepares the evicted one again where it is used.
-  void prepareTile(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
-                   bool gouraud, const uint32_t* visibility, size_t stride, const TileRect& rect) {
-    pending_.clear();
-    for (int y = rect.y0; y < rect.y1; ++y) {
-      const uint32_t* row = visibility + size_t(y) * stride;
-      for (int x = rect.x0; x < rect.x1; ++x) {
+    if (++stamp_ == 0) {  // wrapped: every slot's stamp could look live
+      std::fill(table_.begin(), table_.end(), Slot{});
+      stamp_ = 1;
+    }
+    const int bits = __builtin_ctzll(table_size);
+    const size_t mask = table_size - 1;
+    order_.clear();
+    for (int y = 0; y < h; ++y) {
+      const uint32_t* const row = visibility + size_t(rect.y0 + y) * stride + size_t(rect.x0);
+      int32_t* const out = index_.data() + size_t(y) * size_t(w);
+      for (int x = 0; x < w; ++x) {
         const uint32_t vis = row[x];
-        if (!isCovered(vis)) continue;
-        const size_t slot = primitiveOf(vis) % kSize;
-        if (key_[slot] == vis) continue;
-        key_[slot] = vis;
-        pending_.push_back(vis);
+        if (!isCovered(vis)) {
+          out[x] = -1;
+          continue;
+        }
+        size_t slot = (vis * 0x9E3779B1u) >> (32 - bits);  // Fibonacci hashing
+        while (table_[slot].stamp == stamp_ && table_[slot].visibility != vis)
+          slot = (slot + 1) & mask;
+        Slot& s = table_[slot];
+        if (s.stamp != stamp_) {
+          s = Slot{vis, stamp_, int32_t(order_.size())};
+          order_.push_back(vis);
+        }
+        out[x] = s.entry;
       }
     }
-    const size_t n = pending_.size();
+    const size_t n = order_.size();
+    if (entries_.size() < n) entries_.resize(n);
     const uint32_t* const vertices = g.vertices.data();
     constexpr size_t kIndexAhead = 16, kVertexAhead = 8;
     for (size_t k = 0; k < n; ++k) {
-      if (k + kIndexAhead < n) __builtin_prefetch(vertices + 3 * size_t(primitiveOf(pending_[k + kIndexAhead])));
+      if (k + kIndexAhead < n)
+        __builtin_prefetch(vertices + 3 * size_t(primitiveOf(order_[k + kIndexAhead])));
       if (k + kVertexAhead < n) {
-        const uint32_t* idx = vertices + 3 * size_t(primitiveOf(pending_[k + kVertexAhead]));
+        const uint32_t* idx = vertices + 3 * size_t(primitiveOf(order_[k + kVertexAhead]));
         for (int v = 0; v < 3; ++v) {
           __builtin_prefetch(&g.world_position[idx[v]]);
           __builtin_prefetch(&g.world_normal[idx[v]]);
         }
       }
-      const uint32_t vis = pending_[k];
-      preparePrimitive(g, camera, perspective, gouraud, vis, entry_[primitiveOf(vis) % kSize]);
+      preparePrimitive(g, camera, perspective, gouraud, order_[k], entries_[k]);
     }
-    // Where primitives share a slot, the key left by the scan is the last
-    // one pushed, which is also the last one prepared.
+    width_ = w;
+    x0_ = rect.x0;
+    y0_ = rect.y0;
   }
-  static PrimitiveCache& forThisThread() {
-    thread_local std::unique_ptr<PrimitiveCache> cache = std::make_unique<PrimitiveCache>();
-    return *cache;
+  // The entry index of pixel (x, y) of the prepared tile; -1 where uncovered.
+  const int32_t* indexRow(int y) const { return index_.data() + size_t(y - y0_) * size_t(width_) - x0_; }
+  const PrimitiveResolve& entry(int32_t i) const { return entries_[size_t(i)]; }
+  const PrimitiveResolve* entries() const { return entries_.data(); }
+
+  static TilePrimitives& forThisThread() {
+    thread_local TilePrimitives primitives;
+    return primitives;
   }
 
  private:
-  uint32_t key_[kSize];  // the visibility each entry was prepared for
-  PrimitiveResolve entry_[kSize];
-  std::vector<uint32_t> pending_;  // prepareTile's list, kept for its capacity
+  struct Slot {
+    uint32_t visibility = kNoPrimitive;
+    uint32_t stamp = 0;
+    int32_t entry = -1;
+  };
+  std::vector<Slot> table_;
+  uint32_t stamp_ = 0;
+  std::vector<uint32_t> order_;          // distinct visibilities, first seen first
+  std::vector<PrimitiveResolve> entries_;
+  std::vector<int32_t> index_;           // per pixel of the tile, row-major
+  int width_ = 0, x0_ = 0, y0_ = 0;
 };
 
 
@@ -338,15 +368,48 @@ struct alignas(64) Stage {
   float v[kPlaneCount][kSegment];
 };
 
+// The head and tail that are not whole aligned vectors, with plain stores.
+inline int alignedStart(const float* dst, int n, int bytes) {
+  int i = 0;
+  while (i < n && (reinterpret_cast<uintptr_t>(dst + i) & uintptr_t(bytes - 1)) != 0) ++i;
+  return i;
+}
+
 void streamRow(float* dst, const float* src, int n) {
 #if defined(__SSE2__)
-  int i = 0;
-  for (; i < n && (reinterpret_cast<uintptr_t>(dst + i) & 15) != 0; ++i) dst[i] = src[i];
+  int i = alignedStart(dst, n, 16);
+  for (int k = 0; k < i; ++k) dst[k] = src[k];
   for (; i + 4 <= n; i += 4) _mm_stream_ps(dst + i, _mm_loadu_ps(src + i));
   for (; i < n; ++i) dst[i] = src[i];
 #else
   std::memcpy(dst, src, size_t(n) * sizeof(float));
 #endif
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// One instruction per 64-byte line where the CPU has AVX-512 (a whole line
+// per store is what write combining wants, and a quarter of the
+// instructions of the SSE loop, which was the resolve's largest single cost
+// in instruction counts).
+__attribute__((target("avx512f"))) void streamRowAvx512(float* dst, const float* src, int n) {
+  int i = alignedStart(dst, n, 64);
+  for (int k = 0; k < i; ++k) dst[k] = src[k];
+  for (; i + 16 <= n; i += 16) _mm512_stream_ps(dst + i, _mm512_loadu_ps(src + i));
+  for (; i < n; ++i) dst[i] = src[i];
+}
+#endif
+
+// Copies `count` stage planes of n floats to their G-buffer rows.
+void streamRows(float* const* dst, size_t row, const float* stage, size_t stride, int count,
+                int n) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  static const bool avx512 = cpuHasAvx512f();
+  if (avx512) {
+    for (int k = 0; k < count; ++k) streamRowAvx512(dst[k] + row, stage + size_t(k) * stride, n);
+    return;
+  }
+#endif
+  for (int k = 0; k < count; ++k) streamRow(dst[k] + row, stage + size_t(k) * stride, n);
 }
 
 // The G-buffer's planes as raw pointers: stores through them cannot alias the
@@ -386,6 +449,86 @@ inline void put3(float* const planes[3], size_t p, const Vec3& v) {
   planes[2][p] = v.z;
 }
 
+// One pixel of resolveTile: every case (textures, vertex colours, Gouraud
+// colours, orthographic cameras, the face-normal fallback).
+struct PixelResolver {
+  const FrameGeometry& g;
+  const FrameCamera& camera;
+  const TilePrimitives& primitives;
+  const ImagePlane& image_plane;
+  DVec3 r;
+  bool perspective, gouraud;
+  const PlanePointers& out;
+
+  void empty(size_t p) const {  // the empty values, as GBuffer::allocate leaves them
+    const Vec3 zero(0.0f);
+    out.view_depth[p] = kInfinity;
+    out.px[p] = out.py[p] = out.pz[p] = 0.0f;
+    out.nx[p] = out.ny[p] = out.nz[p] = 0.0f;
+    put3(out.ka, p, zero);
+    put3(out.kd, p, zero);
+    put3(out.ks, p, zero);
+    put3(out.ke, p, zero);
+    out.shininess[p] = 0.0f;
+    if (gouraud) put3(out.gouraud, p, zero);
+  }
+
+  // Pixel x of the row whose image-plane coordinate is b, rays row_dir + a r
+  // (perspective) or from row_origin + a r (orthographic); p in the stage.
+  void covered(int x, double b, const DVec3& row_dir, const DVec3& row_origin,
+               const PrimitiveResolve& pr, size_t p) const {
+    const uint32_t vis = pr.visibility;
+    const double ndc_x = 2.0 * (x + 0.5) / camera.width - 1.0;
+    const double a = ndc_x * camera.half_width;
+    DVec3 bary(1.0 / 3.0);
+    if (perspective) {
+      const DVec3 d = row_dir + a * r;
+      const double det = glm::dot(d, pr.det_v);
+      if (det != 0.0 && std::isfinite(det)) {
+        const double inv = 1.0 / det;
+        clampBarycentrics(glm::dot(d, pr.b1_v) * inv, glm::dot(d, pr.b2_v) * inv, bary);
+      }
+    } else if (pr.solvable) {
+      const DVec3 tv = row_origin + a * r - pr.p0;
+      clampBarycentrics(glm::dot(tv, pr.b1_v) * pr.inv_det, glm::dot(tv, pr.b2_v) * pr.inv_det,
+                        bary);
+    }
+
+    const Vec3 pos = Vec3(bary.x * pr.p0 + bary.y * pr.p1 + bary.z * pr.p2);
+    Vec3 n = float(bary.x) * pr.n0 + float(bary.y) * pr.n1 + float(bary.z) * pr.n2;
+    const float len = glm::length(n);
+    if (len > 0.0f && std::isfinite(len)) {
+      n /= len;
+    } else {  // opposite vertex normals cancel: fall back to the face normal
+      n = pr.faceNormal();
+    }
+    const Material& m = *pr.material;
+    Surface surface{m.ambient, m.diffuse, m.specular, m.emission, m.shininess};
+    if (pr.shaded) {
+      UvFootprint fp{};
+      if (pr.textures->textured) uvFootprint(pr, image_plane, a, b, bary, fp);
+      texturedSurface(pr, fp, bary, n, surface);
+    }
+    if (isBackFace(vis)) n = -n;  // two-sided lighting: face the viewer
+
+    out.px[p] = pos.x;
+    out.py[p] = pos.y;
+    out.pz[p] = pos.z;
+    out.nx[p] = n.x;
+    out.ny[p] = n.y;
+    out.nz[p] = n.z;
+    out.view_depth[p] = camera.viewDepth(pos);
+    put3(out.ka, p, surface.ka);
+    put3(out.kd, p, surface.kd);
+    put3(out.ks, p, surface.ks);
+    put3(out.ke, p, surface.ke);
+    out.shininess[p] = surface.shininess;
+    if (gouraud) {
+      put3(out.gouraud, p, float(bary.x) * pr.c0 + float(bary.y) * pr.c1 + float(bary.z) * pr.c2);
+    }
+  }
+};
+
 }  // namespace
 
 void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRect& rect,
@@ -396,13 +539,14 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   Stage stage;
   const PlanePointers out(stage);
   const int plane_count = gouraud ? kPlaneCount : kPlaneCount - 3;
+  float* destination[kPlaneCount];
+  for (int i = 0; i < kPlaneCount; ++i) destination[i] = planes.plane(i);
   const uint32_t* const visibility = gb.visibility.data();
-  PrimitiveCache& cache = PrimitiveCache::forThisThread();
-  cache.clear();
-  cache.prepareTile(g, camera, perspective, gouraud, visibility, size_t(gb.width), rect);
+  TilePrimitives& primitives = TilePrimitives::forThisThread();
+  primitives.prepare(g, camera, perspective, gouraud, visibility, size_t(gb.width), rect);
   const DVec3 eye(camera.eye), f(camera.forward), r(camera.right), u(camera.up);
   const ImagePlane image_plane(camera);
-  const Vec3 zero(0.0f);
+  const PixelResolver pixel{g, camera, primitives, image_plane, r, perspective, gouraud, out};
   for (int y = rect.y0; y < rect.y1; ++y) {
     // primaryRay's screen-to-view mapping, split into its row and column parts.
     const double ndc_y = 1.0 - 2.0 * (y + 0.5) / camera.height;
@@ -411,75 +555,16 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
     const DVec3 row_origin = eye + b * u;   // orthographic: o = row_origin + a r
     for (int x0 = rect.x0; x0 < rect.x1; x0 += kSegment) {
       const int x1 = std::min(rect.x1, x0 + kSegment);
+      const int32_t* const entry = primitives.indexRow(y) + x0;
       for (int x = x0; x < x1; ++x) {
-        const uint32_t vis = visibility[gb.index(x, y)];
         const size_t p = size_t(x - x0);  // in the stage
-        if (!isCovered(vis)) {  // the empty values, as GBuffer::allocate leaves them
-          out.view_depth[p] = kInfinity;
-          out.px[p] = out.py[p] = out.pz[p] = 0.0f;
-          out.nx[p] = out.ny[p] = out.nz[p] = 0.0f;
-          put3(out.ka, p, zero);
-          put3(out.kd, p, zero);
-          put3(out.ks, p, zero);
-          put3(out.ke, p, zero);
-          out.shininess[p] = 0.0f;
-          if (gouraud) put3(out.gouraud, p, zero);
-          continue;
-        }
-        const PrimitiveResolve& pr = cache.get(g, camera, perspective, gouraud, vis);
-
-        const double ndc_x = 2.0 * (x + 0.5) / camera.width - 1.0;
-        const double a = ndc_x * camera.half_width;
-        DVec3 bary(1.0 / 3.0);
-        if (perspective) {
-          const DVec3 d = row_dir + a * r;
-          const double det = glm::dot(d, pr.det_v);
-          if (det != 0.0 && std::isfinite(det)) {
-            const double inv = 1.0 / det;
-            clampBarycentrics(glm::dot(d, pr.b1_v) * inv, glm::dot(d, pr.b2_v) * inv, bary);
-          }
-        } else if (pr.solvable) {
-          const DVec3 tv = row_origin + a * r - pr.p0;
-          clampBarycentrics(glm::dot(tv, pr.b1_v) * pr.inv_det, glm::dot(tv, pr.b2_v) * pr.inv_det,
-                            bary);
-        }
-
-        const Vec3 pos = Vec3(bary.x * pr.p0 + bary.y * pr.p1 + bary.z * pr.p2);
-        Vec3 n = float(bary.x) * pr.n0 + float(bary.y) * pr.n1 + float(bary.z) * pr.n2;
-        const float len = glm::length(n);
-        if (len > 0.0f && std::isfinite(len)) {
-          n /= len;
-        } else {  // opposite vertex normals cancel: fall back to the face normal
-          n = pr.faceNormal();
-        }
-        const Material& m = *pr.material;
-        Surface surface{m.ambient, m.diffuse, m.specular, m.emission, m.shininess};
-        if (pr.shaded) {
-          UvFootprint fp{};
-          if (pr.textures->textured) uvFootprint(pr, image_plane, a, b, bary, fp);
-          texturedSurface(pr, fp, bary, n, surface);
-        }
-        if (isBackFace(vis)) n = -n;  // two-sided lighting: face the viewer
-
-        out.px[p] = pos.x;
-        out.py[p] = pos.y;
-        out.pz[p] = pos.z;
-        out.nx[p] = n.x;
-        out.ny[p] = n.y;
-        out.nz[p] = n.z;
-        out.view_depth[p] = camera.viewDepth(pos);
-        put3(out.ka, p, surface.ka);
-        put3(out.kd, p, surface.kd);
-        put3(out.ks, p, surface.ks);
-        put3(out.ke, p, surface.ke);
-        out.shininess[p] = surface.shininess;
-        if (gouraud) {
-          put3(out.gouraud, p,
-               float(bary.x) * pr.c0 + float(bary.y) * pr.c1 + float(bary.z) * pr.c2);
+        if (entry[p] >= 0) {
+          pixel.covered(x, b, row_dir, row_origin, primitives.entry(entry[p]), p);
+        } else {
+          pixel.empty(p);
         }
       }
-      const size_t row = gb.index(x0, y);
-      for (int i = 0; i < plane_count; ++i) streamRow(planes.plane(i) + row, stage.v[i], x1 - x0);
+      streamRows(destination, gb.index(x0, y), &stage.v[0][0], kSegment, plane_count, x1 - x0);
     }
   }
 #if defined(__SSE2__)
