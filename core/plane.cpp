@@ -3,6 +3,8 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <cstdlib>
 #include <new>
 
@@ -30,10 +32,32 @@ void* allocatePlane(size_t bytes) {
 
 void freePlane(void* p) { std::free(p); }
 
+namespace {
+
+// Fills [begin, end) of an array of T; a typed loop the compiler turns into
+// vector stores (a memcpy of elem_size bytes per element was a library
+// call per pixel: 45M calls for a fresh 1080p G-buffer).
+template <class T> void fillTyped(void* dst, const void* src, size_t begin, size_t end) {
+  T value;
+  std::memcpy(&value, src, sizeof(T));
+  T* const out = static_cast<T*>(dst);
+  std::fill(out + begin, out + end, value);
+}
+
+}  // namespace
+
 void fillPlane(void* dst, const void* src, size_t elem_size, size_t count) {
   auto fill = [&](size_t begin, size_t end) {
-    char* out = static_cast<char*>(dst);
-    for (size_t i = begin; i < end; ++i) std::memcpy(out + i * elem_size, src, elem_size);
+    switch (elem_size) {
+      case 1: fillTyped<uint8_t>(dst, src, begin, end); return;
+      case 2: fillTyped<uint16_t>(dst, src, begin, end); return;
+      case 4: fillTyped<uint32_t>(dst, src, begin, end); return;
+      case 8: fillTyped<uint64_t>(dst, src, begin, end); return;
+      default: {
+        char* out = static_cast<char*>(dst);
+        for (size_t i = begin; i < end; ++i) std::memcpy(out + i * elem_size, src, elem_size);
+      }
+    }
   };
   if (count * elem_size < kParallelBytes) {
     fill(0, count);
