@@ -6,6 +6,7 @@
 #include <cstring>
 #include <iterator>
 #include <memory>
+#include <vector>
 
 #include "core/cpu_features.h"
 
@@ -475,11 +476,10 @@ struct PixelResolver {
 
   // Pixel x of the row whose image-plane coordinate is b, rays row_dir + a r
   // (perspective) or from row_origin + a r (orthographic); p in the stage.
-  void covered(int x, double b, const DVec3& row_dir, const DVec3& row_origin,
+  // a is the pixel's image-plane x, ImagePlane::a(camera, x).
+  void covered(double a, double b, const DVec3& row_dir, const DVec3& row_origin,
                const PrimitiveResolve& pr, size_t p) const {
     const uint32_t vis = pr.visibility;
-    const double ndc_x = 2.0 * (x + 0.5) / camera.width - 1.0;
-    const double a = ndc_x * camera.half_width;
     DVec3 bary(1.0 / 3.0);
     if (perspective) {
       const DVec3 d = row_dir + a * r;
@@ -498,7 +498,7 @@ struct PixelResolver {
     Vec3 n = float(bary.x) * pr.n0 + float(bary.y) * pr.n1 + float(bary.z) * pr.n2;
     const float len = glm::length(n);
     if (len > 0.0f && std::isfinite(len)) {
-      n /= len;
+      n *= 1.0f / len;  // one division, not three
     } else {  // opposite vertex normals cancel: fall back to the face normal
       n = pr.faceNormal();
     }
@@ -547,6 +547,11 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   const DVec3 eye(camera.eye), f(camera.forward), r(camera.right), u(camera.up);
   const ImagePlane image_plane(camera);
   const PixelResolver pixel{g, camera, primitives, image_plane, r, perspective, gouraud, out};
+  // Each column's image-plane x, once per tile rather than once per pixel
+  // (a double division).
+  thread_local std::vector<double> column_a;
+  column_a.resize(size_t(rect.x1 - rect.x0));
+  for (int x = rect.x0; x < rect.x1; ++x) column_a[size_t(x - rect.x0)] = image_plane.a(camera, x);
   for (int y = rect.y0; y < rect.y1; ++y) {
     // primaryRay's screen-to-view mapping, split into its row and column parts.
     const double ndc_y = 1.0 - 2.0 * (y + 0.5) / camera.height;
@@ -559,7 +564,8 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
       for (int x = x0; x < x1; ++x) {
         const size_t p = size_t(x - x0);  // in the stage
         if (entry[p] >= 0) {
-          pixel.covered(x, b, row_dir, row_origin, primitives.entry(entry[p]), p);
+          pixel.covered(column_a[size_t(x - rect.x0)], b, row_dir, row_origin,
+                        primitives.entry(entry[p]), p);
         } else {
           pixel.empty(p);
         }
