@@ -69,7 +69,8 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
           std::memory_order_relaxed);
     }
     raster::BusyScope resolve(&resolve_clock);
-    raster::resolveTile(geometry, camera, raster::tileRect(grid, tile), gbuffer);
+    raster::resolveTile(geometry, camera, raster::tileRect(grid, tile), gbuffer,
+                        settings.isa == raster::RasterIsa::Avx512);
   });
   stats.raster_ms = msSince(t0);
   stats.fragments = fragments.load();

@@ -16,7 +16,9 @@ namespace tessera {
 struct RasterSettings {
   int tile_size = 64;
   bool gouraud = false;  // resolve the vertex-lit colours (FrameGeometry::vertex_colour_*)
-  // The tile walk: the widest SIMD kernel by default; every choice writes the same bits.
+  // The tile walk: the widest SIMD kernel by default; every choice writes the
+  // same bits. Avx512 also resolves with the SIMD resolve kernel (the others
+  // with the scalar resolve), again bit for bit.
   raster::RasterIsa isa = raster::bestRasterIsa();
 };
 

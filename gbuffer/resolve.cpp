@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/cpu_features.h"
+#include "gbuffer/resolve_kernel.h"
 
 
 #if defined(__SSE2__)
@@ -78,6 +79,14 @@ void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool pe
   const uint32_t mat = g.material[prim];
   r.material = &g.materials[mat];
   r.textures = &g.material_textures[mat];
+  const Material& m = *r.material;
+  const Vec3* const coefficient_sets[4] = {&m.ambient, &m.diffuse, &m.specular, &m.emission};
+  for (int k = 0; k < 4; ++k) {
+    r.coefficients[3 * k] = coefficient_sets[k]->x;
+    r.coefficients[3 * k + 1] = coefficient_sets[k]->y;
+    r.coefficients[3 * k + 2] = coefficient_sets[k]->z;
+  }
+  r.coefficients[12] = m.shininess;
   r.colored = false;
   if (!g.color.empty()) {
     for (int k = 0; k < 3; ++k) {
@@ -363,7 +372,7 @@ class TilePrimitives {
 // the G-buffer with non-temporal stores: the 88 bytes per pixel are written
 // once without first being read for ownership, which halves the memory
 // traffic of the pass's largest stream.
-constexpr int kSegment = 64;
+constexpr int kSegment = kResolveSegment;
 constexpr int kPlaneCount = 23;  // view depth, position, normal, ka, kd, ks, ke, shininess, gouraud
 struct alignas(64) Stage {
   float v[kPlaneCount][kSegment];
@@ -450,8 +459,9 @@ inline void put3(float* const planes[3], size_t p, const Vec3& v) {
   planes[2][p] = v.z;
 }
 
-// One pixel of resolveTile: every case (textures, vertex colours, Gouraud
-// colours, orthographic cameras, the face-normal fallback).
+// One pixel of resolveTile, the scalar path: every case (textures, vertex
+// colours, Gouraud colours, orthographic cameras, the face-normal
+// fallback). The SIMD kernel does the common case and leaves the rest here.
 struct PixelResolver {
   const FrameGeometry& g;
   const FrameCamera& camera;
@@ -531,8 +541,17 @@ struct PixelResolver {
 
 }  // namespace
 
+bool resolveKernelAvailable() {
+#if TESSERA_HAVE_AVX512
+  static const bool available = cpuHasAvx512f();
+  return available;
+#else
+  return false;
+#endif
+}
+
 void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRect& rect,
-                 GBuffer& gb) {
+                 GBuffer& gb, bool simd) {
   const bool gouraud = !gb.gouraud.x.empty();
   const bool perspective = camera.camera.projection == ProjectionType::Perspective;
   const PlanePointers planes(gb);
@@ -552,6 +571,18 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   thread_local std::vector<double> column_a;
   column_a.resize(size_t(rect.x1 - rect.x0));
   for (int x = rect.x0; x < rect.x1; ++x) column_a[size_t(x - rect.x0)] = image_plane.a(camera, x);
+  const bool kernel = simd && perspective && !gouraud && resolveKernelAvailable();
+  ResolveSegmentInput segment;
+  alignas(32) int32_t offset[kSegment];
+  segment.entries = primitives.entries();
+  segment.offset = offset;
+  segment.width = camera.width;
+  segment.half_width = camera.half_width;
+  for (int k = 0; k < 3; ++k) {
+    segment.right[k] = r[k];
+    segment.eye[k] = camera.eye[k];
+    segment.forward[k] = camera.forward[k];
+  }
   for (int y = rect.y0; y < rect.y1; ++y) {
     // primaryRay's screen-to-view mapping, split into its row and column parts.
     const double ndc_y = 1.0 - 2.0 * (y + 0.5) / camera.height;
@@ -561,13 +592,34 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
     for (int x0 = rect.x0; x0 < rect.x1; x0 += kSegment) {
       const int x1 = std::min(rect.x1, x0 + kSegment);
       const int32_t* const entry = primitives.indexRow(y) + x0;
-      for (int x = x0; x < x1; ++x) {
-        const size_t p = size_t(x - x0);  // in the stage
-        if (entry[p] >= 0) {
-          pixel.covered(column_a[size_t(x - rect.x0)], b, row_dir, row_origin,
-                        primitives.entry(entry[p]), p);
-        } else {
-          pixel.empty(p);
+      const double* const a = column_a.data() + (x0 - rect.x0);
+      if (kernel) {
+        // The kernel leaves the textured or vertex-coloured primitives and
+        // the face-normal fallbacks to the scalar path.
+        uint64_t redo = 0;
+        for (int i = 0; i < x1 - x0; ++i) {
+          offset[i] = entry[i] < 0 ? -1 : entry[i] * int32_t(sizeof(PrimitiveResolve));
+          if (entry[i] >= 0 && primitives.entry(entry[i]).shaded) redo |= uint64_t(1) << i;
+        }
+        for (int i = x1 - x0; i < kSegment; ++i) offset[i] = -1;
+        segment.visibility = visibility + gb.index(x0, y);
+        segment.count = x1 - x0;
+        segment.x0 = x0;
+        for (int k = 0; k < 3; ++k) segment.row_dir[k] = row_dir[k];
+#if TESSERA_HAVE_AVX512
+        redo |= resolveSegmentAvx512(segment, &stage.v[0][0]);
+#endif
+        for (; redo != 0; redo &= redo - 1) {
+          const int i = __builtin_ctzll(redo);
+          pixel.covered(a[i], b, row_dir, row_origin, primitives.entry(entry[i]), size_t(i));
+        }
+      } else {
+        for (int i = 0; i < x1 - x0; ++i) {  // i: the pixel's place in the stage
+          if (entry[i] >= 0) {
+            pixel.covered(a[i], b, row_dir, row_origin, primitives.entry(entry[i]), size_t(i));
+          } else {
+            pixel.empty(size_t(i));
+          }
         }
       }
       streamRows(destination, gb.index(x0, y), &stage.v[0][0], kSegment, plane_count, x1 - x0);

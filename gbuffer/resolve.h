@@ -37,8 +37,12 @@ bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, c
 // The barycentrics are Moller-Trumbore's with the per-primitive terms
 // hoisted (resolve.cpp); in double, they match the exact intersection to
 // about 1e-12 relative for any triangle that is not edge-on to the ray.
+// With simd (and an AVX-512 build and CPU), the common pixels go through
+// the SIMD kernel (gbuffer/resolve_kernel.h), which writes the same bits.
 void resolveTile(const FrameGeometry& geometry, const FrameCamera& camera, const TileRect& rect,
-                 GBuffer& gbuffer);
+                 GBuffer& gbuffer, bool simd = true);
+// Whether resolveTile's SIMD kernel is in this build and runs on this CPU.
+bool resolveKernelAvailable();
 
 // What the resolve needs of one primitive, computed once per tile run and
 // kept in a small cache: many pixels in a row (and in the next row) share it.
@@ -62,6 +66,9 @@ struct PrimitiveResolve {
   double inv_det = 0.0;      // orthographic only
   Vec3 n0, n1, n2;           // vertex normals
   const Material* material = nullptr;
+  // The material's ka, kd, ks, ke (xyz each) and shininess, in that order:
+  // what an untextured primitive writes, where the SIMD kernel reads it.
+  float coefficients[13];
   Vec3 c0{0.0f}, c1{0.0f}, c2{0.0f};  // Gouraud colours of the drawn side
   // Textures and vertex colours (frame_geometry's MaterialTextures).
   const MaterialTextures* textures = nullptr;

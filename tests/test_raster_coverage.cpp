@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
@@ -22,8 +24,10 @@
 #include "gbuffer/clip.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer.h"
+#include "gbuffer/gbuffer_pass.h"
 #include "gbuffer/limits.h"
 #include "gbuffer/raster_tile.h"
+#include "gbuffer/resolve.h"
 #include "gbuffer/setup.h"
 
 namespace tessera {
@@ -917,6 +921,49 @@ TEST(FrameGeometryReuse, BuildingIntoAUsedGeometryEqualsAFreshBuild) {
     EXPECT_EQ(reused.world_to_clip, fresh->world_to_clip);
   }
   EXPECT_TRUE(reused.color.empty());  // the plain scene came last
+}
+
+// The SIMD resolve kernel (gbuffer/resolve_kernel.h) against the scalar
+// resolve, bit for bit, on every plane: random triangles from sub-pixel to
+// a third of the image (groups of one primitive and of several), back faces
+// of a two-sided material, clipped ones, a mesh with vertex colours (left
+// to the scalar path), tile sizes whose segments end in partial vectors.
+TEST(ResolveKernel, WritesTheScalarResolvesBits) {
+  if (!raster::resolveKernelAvailable() || !raster::rasterIsaAvailable(raster::RasterIsa::Avx512)) {
+    std::printf("skipping: no AVX-512 resolve kernel in this build or on this CPU\n");
+    return;
+  }
+  Scene scene = RandomScene(6000, 31u);
+  scene.meshes[1].colors.assign(scene.meshes[1].positions.size(), Vec4(0.9f, 0.5f, 0.25f, 1.0f));
+  constexpr int kW = 203, kH = 151;
+  const FrameCamera camera = makeFrameCamera(*scene.camera, kW, kH);
+  Expected<FrameGeometry> g = buildFrameGeometry(scene, camera);
+  ASSERT_TRUE(bool(g));
+  for (int tile : {16, 24, 64, 100}) {
+    RasterSettings simd, scalar;
+    simd.tile_size = scalar.tile_size = tile;
+    simd.isa = raster::RasterIsa::Avx512;
+    scalar.isa = raster::RasterIsa::Scalar;
+    GBuffer a, b;
+    const GBufferPassStats sa = renderGBuffer(*g, camera, simd, a);
+    renderGBuffer(*g, camera, scalar, b);
+    EXPECT_GT(sa.bins.triangles_drawn, 2000u);
+    const std::string what = "tile " + std::to_string(tile);
+    EXPECT_TRUE(SameBits(a.visibility, b.visibility)) << what;
+    EXPECT_TRUE(SameBits(a.view_depth, b.view_depth)) << what;
+    const Plane<float>* planes_a[] = {&a.position.x, &a.position.y, &a.position.z, &a.normal.x,
+                                      &a.normal.y,   &a.normal.z,   &a.ka.x,       &a.ka.y,
+                                      &a.ka.z,       &a.kd.x,       &a.kd.y,       &a.kd.z,
+                                      &a.ks.x,       &a.ks.y,       &a.ks.z,       &a.ke.x,
+                                      &a.ke.y,       &a.ke.z,       &a.shininess};
+    const Plane<float>* planes_b[] = {&b.position.x, &b.position.y, &b.position.z, &b.normal.x,
+                                      &b.normal.y,   &b.normal.z,   &b.ka.x,       &b.ka.y,
+                                      &b.ka.z,       &b.kd.x,       &b.kd.y,       &b.kd.z,
+                                      &b.ks.x,       &b.ks.y,       &b.ks.z,       &b.ke.x,
+                                      &b.ke.y,       &b.ke.z,       &b.shininess};
+    for (size_t k = 0; k < std::size(planes_a); ++k)
+      EXPECT_TRUE(SameBits(*planes_a[k], *planes_b[k])) << what << ", plane " << k;
+  }
 }
 
 }  // namespace

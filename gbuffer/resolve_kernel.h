@@ -1,0 +1,46 @@
+// The resolve's per-pixel arithmetic in SIMD, for the common case: a
+// perspective camera and primitives whose coefficients are their material's
+// (no texture, no vertex colour), without Gouraud colours. Eight pixels per
+// step that show one primitive (the inside of any triangle wider than a few
+// pixels), its constants broadcast: the barycentrics and the position in
+// double (8 lanes of AVX-512), the rest in float. Groups of pixels from
+// several primitives go back to the scalar path: gathering their constants
+// lane by lane was measured slower than the scalar code.
+//
+// The kernel repeats resolve.cpp's scalar expressions operation for
+// operation, in the same order, without contraction (-ffp-contract=off on
+// both files), so it writes the same bits; tests compare the two. The pixels
+// it leaves (other groups, and where the interpolated normal vanishes: the
+// face-normal fallback) are returned in a mask for the scalar code.
+#pragma once
+
+#include <cstdint>
+
+#include "gbuffer/resolve.h"
+
+namespace tessera::raster {
+
+struct ResolveSegmentInput {
+  const PrimitiveResolve* entries;  // the tile's prepared primitives
+  const int32_t* offset;      // per pixel: byte offset of its entry; < 0 where uncovered
+  const uint32_t* visibility; // per pixel
+  int count = 0;              // pixels in the segment, at most kResolveSegment
+  int x0 = 0;                 // the first pixel's column
+  int width = 0;              // image width
+  double half_width = 0.0;    // FrameCamera::half_width
+  double row_dir[3];          // the ray direction through (x, y) is row_dir + a right
+  double right[3];
+  float eye[3], forward[3];   // for the view depth
+};
+
+inline constexpr int kResolveSegment = 64;
+// The stage planes the kernel writes, in resolve.cpp's Stage order: view
+// depth, position xyz, normal xyz, ka, kd, ks, ke (xyz each), shininess.
+inline constexpr int kResolveKernelPlanes = 20;
+
+// Writes planes [0, kResolveKernelPlanes) of stage (kResolveSegment floats
+// each, contiguous) for in.count pixels, the empty values where uncovered.
+// Returns the pixels (bit i: pixel i) the caller must resolve itself.
+uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage);
+
+}  // namespace tessera::raster
