@@ -9,6 +9,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include "core/denormals.h"
 #include "lighting/light_soa.h"
 #include "lighting/shade_point.h"
 #include "lighting/tile_bounds.h"
@@ -186,6 +187,7 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
     const uint32_t* ids = lists.begin(tile);
     const size_t count = lists.count(tile);
     if (!options.toon && options.path == LightingPath::Simd) {
+      const ScopedFlushDenormals no_denormals;  // core/denormals.h: 2x in the kernel
       const uint64_t tile_covered = shadeTileSimd(gb, camera, lights, soa, settings, options, x0,
                                                   y0, x1, y1, ids, count, *scratch.local(), out,
                                                   light_count);

@@ -4,6 +4,7 @@ add_executable(tessera_tests
   test_bad_input.cpp
   test_cli.cpp
   test_clip.cpp
+  test_denormals.cpp
   test_default_scene.cpp
   test_gltf_loader.cpp
   test_image_output.cpp
