@@ -7,24 +7,31 @@
 //
 // Counters: cull_ms (tile bounds + light lists), evals/s (light-pixel
 // evaluations per second, the list length summed over covered pixels),
-// lights/px (their average). BM_LightingDense gives the kernel's
+// lights/px (their average). BM_LightingKernelDense gives the kernel's
 // efficiency: its flop rate as a fraction of BM_FmaPeak, counting 107 flops
-// per evaluation (see lighting/shade_tile_kernel.inc).
+// per evaluation (see lighting/shade_tile_kernel.inc); BM_LightingDense the
+// same for the whole pass (gather and write-back included).
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "bench/fma_peak.h"
 #include "bench/many_lights_scene.h"
+#include "core/denormals.h"
 #include "core/frame_camera.h"
 #include "core/frame_output.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
 #include "lighting/lighting_pass.h"
+#include "lighting/shade_tile.h"
 
 namespace tessera::bench {
 namespace {
@@ -127,9 +134,80 @@ void BM_LightingDense(benchmark::State& state) {
   state.SetLabel(std::string(isaName(options.isa)));
 }
 
+// The kernel alone in the dense case: the same 256 lights over tiles of the
+// field's own G-buffer pixels (64 fully covered 16x16 tiles, gathered once),
+// both threads shading tiles in parallel as the pass does, inside the
+// pass's flush-to-zero guard. What BM_LightingDense adds to this is the
+// pass's gather and write-back.
+void BM_LightingKernelDense(benchmark::State& state) {
+  Field& f = field();
+  Scene scene = f.scene;
+  addFieldLights(scene, int(state.range(0)));
+  for (Light& l : scene.lights) {
+    l.type = LightType::Point;
+    l.range = 1000.0f;
+    l.attenuation = Vec3(1.0f, 0.0f, 0.0005f);
+  }
+  const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
+  const LightSoA soa = makeLightSoA(lights);
+  std::vector<uint32_t> ids(lights.lights.size());
+  for (size_t i = 0; i < ids.size(); ++i) ids[i] = uint32_t(i);
+  const GBuffer& gb = f.gbuffer;
+  std::vector<std::unique_ptr<TileShadingInput>> tiles;
+  for (int ty = 0; ty + 16 <= gb.height && tiles.size() < 64; ty += 16) {
+    for (int tx = 0; tx + 16 <= gb.width && tiles.size() < 64; tx += 16) {
+      auto in = std::make_unique<TileShadingInput>();
+      int n = 0;
+      for (int y = ty; y < ty + 16; ++y) {
+        for (int x = tx; x < tx + 16; ++x) {
+          const size_t p = gb.index(x, y);
+          if (!isCovered(gb.visibility[p])) continue;
+          const Vec3 pos = gb.position.get(p), v = f.camera.viewDirection(pos);
+          in->px[n] = pos.x, in->py[n] = pos.y, in->pz[n] = pos.z;
+          in->nx[n] = gb.normal.x[p], in->ny[n] = gb.normal.y[p], in->nz[n] = gb.normal.z[p];
+          in->vx[n] = v.x, in->vy[n] = v.y, in->vz[n] = v.z;
+          in->alpha[n] = gb.shininess[p];
+          ++n;
+        }
+      }
+      if (n < 256) continue;  // fully covered tiles only: every lane is real work
+      in->count = 256;
+      tiles.push_back(std::move(in));
+    }
+  }
+  const KernelIsa isa = bestKernelIsa();
+  tbb::enumerable_thread_specific<std::unique_ptr<TileShadingOutput>> outputs(
+      [] { return std::make_unique<TileShadingOutput>(); });
+  constexpr int kPasses = 8;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    arena().execute([&] {
+      tbb::parallel_for(0, int(tiles.size()) * kPasses, [&](int k) {
+        const ScopedFlushDenormals no_denormals;
+        shadeTileKernel(isa, KernelOptions{}, *tiles[size_t(k) % tiles.size()], soa, ids.data(),
+                        ids.size(), *outputs.local());
+      });
+    });
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const double evals = double(tiles.size()) * kPasses * 256.0 * double(ids.size());
+  const double rate = evals * double(state.iterations()) / seconds;
+  state.counters["evals/s"] = rate;
+  if (fmaPeak() > 0.0) {
+    state.counters["efficiency"] = rate * kFlopsPerEvaluation / (fmaPeak() * 1e9);
+  }
+  state.counters["tiles"] = double(tiles.size());
+  state.SetLabel(std::string(isaName(isa)));
+}
+
 void registerAll() {
   benchmark::RegisterBenchmark("BM_FmaPeak", BM_FmaPeak)->Iterations(1)->UseRealTime();
   benchmark::RegisterBenchmark("BM_LightingDense", BM_LightingDense)
+      ->Arg(256)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  benchmark::RegisterBenchmark("BM_LightingKernelDense", BM_LightingKernelDense)
       ->Arg(256)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime();

@@ -11,7 +11,8 @@
 // Phong specular, counting an FMA as two: L = q - p 3, d^2 5, rsqrt + Newton
 // 5, d 1, l 3, attenuation 4 + rcp 4, range window 5, l.n 5, l.v 5, r.v 3,
 // clamps 2, pow 47 (log2 30, multiply 1, exp2 16), weights 3, three sums of
-// D and S 12: about 107.
+// D and S 12: about 107. (n.v is per pixel: computed once per block of
+// pixels, not per light, and not counted.)
 
 namespace tessera::TESSERA_KERNEL_NS {
 namespace {
@@ -34,13 +35,23 @@ void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint
       dr[u] = dg[u] = db[u] = sr[u] = sg[u] = sb[u] = ar[u] = ag[u] = ab[u] = zero;
     }
     const TileShadingInput* pin = &in;
+    // n.v depends on the pixel only: once per block, not once per light.
+    alignas(64) float n_dot_v_block[U * V::kWidth];
+    for (int u = 0; u < U; ++u) {
+      const int i = i0 + u * V::kWidth;
+      const F nv = V::fma(V::load(in.nx + i), V::load(in.vx + i),
+                          V::fma(V::load(in.ny + i), V::load(in.vy + i),
+                                 V::load(in.nz + i) * V::load(in.vz + i)));
+      V::store(n_dot_v_block + u * V::kWidth, nv);
+    }
+    const float* pnv = n_dot_v_block;
 
     for (size_t k = 0; k < light_count; ++k) {
       // The pixels' inputs are re-read from L1 for every light rather than
       // held in registers: held, U = 2 blocks need more than 32 vector
       // registers and GCC spilled far more than these loads cost. The empty
       // asm stops the loads from being hoisted out of the loop.
-      asm("" : "+r"(pin));
+      asm("" : "+r"(pin), "+r"(pnv));
       F px[U], py[U], pz[U], nx[U], ny[U], nz[U], vx[U], vy[U], vz[U], alpha[U], n_dot_v[U];
       for (int u = 0; u < U; ++u) {
         const int i = i0 + u * V::kWidth;
@@ -48,7 +59,7 @@ void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint
         nx[u] = V::load(pin->nx + i), ny[u] = V::load(pin->ny + i), nz[u] = V::load(pin->nz + i);
         vx[u] = V::load(pin->vx + i), vy[u] = V::load(pin->vy + i), vz[u] = V::load(pin->vz + i);
         alpha[u] = V::load(pin->alpha + i);
-        n_dot_v[u] = V::fma(nx[u], vx[u], V::fma(ny[u], vy[u], nz[u] * vz[u]));
+        n_dot_v[u] = V::load(pnv + u * V::kWidth);
       }
       const float* Lj = L.packed + size_t(lights[k]) * LightSoA::kPackedFloats;
       F lx[U], ly[U], lz[U], weight[U];
