@@ -1,10 +1,14 @@
 // The G-buffer pass alone (vertex stage, bin, raster, resolve) on two
-// threads (a oneTBB arena pins the worker count), at 1920x1080, on three
+// threads (a oneTBB arena pins the worker count), at 1920x1080, on four
 // loads that stress different parts of the rasterizer:
 //
 //   TinyTriangles1M     1M triangles of about 2 px each (a jittered grid):
 //                       per-triangle cost, the small-triangle path
 //   SphereField250k     400 UV spheres, 250,880 triangles: a typical scene
+//   LightingField258k   the many-light benchmark's scene (bench/many_lights_scene.h:
+//                       ground plane, spheres, boxes, 258,402 triangles), the
+//                       "field-like scene" whose llvmpipe G-buffer pass issue 5
+//                       quotes (about 0.1 s on two threads)
 //   LargeOverdraw1k     1k triangles of 1/60 to 1/5 of the screen at random
 //                       depths (overdraw about 50): the block walk and depth test
 //
@@ -35,6 +39,7 @@
 #include "core/frame_camera.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
+#include "bench/many_lights_scene.h"
 
 namespace tessera {
 namespace {
@@ -224,6 +229,10 @@ void BM_GBuffer_SphereField250kReference(benchmark::State& state) {
   static const Scene scene = sphereField(20, 56);
   runGBuffer(state, scene, Reuse::Both, raster::RasterIsa::Reference);
 }
+void BM_GBuffer_LightingField258k(benchmark::State& state) {
+  static const Scene scene = bench::fieldScene();
+  runGBuffer(state, scene, Reuse::Both);
+}
 void BM_GBuffer_LargeOverdraw1k(benchmark::State& state) {
   static const Scene scene = largeOverdraw();
   runGBuffer(state, scene, Reuse::Both);
@@ -234,6 +243,7 @@ BENCHMARK(BM_GBuffer_SphereField250k)->Unit(benchmark::kMillisecond)->UseRealTim
 BENCHMARK(BM_GBuffer_SphereField250kFreshGBuffer)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_SphereField250kFreshBins)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_SphereField250kReference)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GBuffer_LightingField258k)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_LargeOverdraw1k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
