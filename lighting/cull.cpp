@@ -128,8 +128,12 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
   std::vector<ChunkLists> chunks(chunk_count);
 
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
-    std::vector<uint32_t> pair_tile, pair_light;
+    struct Pair {
+      uint32_t tile, light;
+    };
+    std::vector<Pair> pairs;
     const size_t first = c * per_chunk, last = std::min(n, first + per_chunk);
+    pairs.reserve(8 * (last - first));  // lights touch a few tiles each; grows past that
     for (size_t i = first; i < last; ++i) {
       const LightBound b = lightBound(set.lights[i]);
       int tx0 = 0, ty0 = 0, tx1 = grid.tiles_x - 1, ty1 = grid.tiles_y - 1;
@@ -153,19 +157,18 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
           const TileDepthBounds& tb = bounds[t];
           if (tb.empty() || hi < tb.z_min || lo > tb.z_max) continue;
           if (mode == CullingMode::Clusters && !(tb.sliceMask(lo, hi) & tb.slice_mask)) continue;
-          pair_tile.push_back(uint32_t(t));
-          pair_light.push_back(uint32_t(i));
+          pairs.push_back(Pair{uint32_t(t), uint32_t(i)});
         }
       }
     }
     // Counting sort by tile; stable, so each tile's lights stay ascending.
     ChunkLists& cl = chunks[c];
     cl.offsets.assign(tiles + 1, 0);
-    for (uint32_t t : pair_tile) ++cl.offsets[t + 1];
+    for (const Pair& p : pairs) ++cl.offsets[p.tile + 1];
     for (size_t t = 0; t < tiles; ++t) cl.offsets[t + 1] += cl.offsets[t];
-    cl.lights.resize(pair_tile.size());
+    cl.lights.resize(pairs.size());
     std::vector<uint32_t> cursor(cl.offsets.begin(), cl.offsets.end() - 1);
-    for (size_t e = 0; e < pair_tile.size(); ++e) cl.lights[cursor[pair_tile[e]]++] = pair_light[e];
+    for (const Pair& p : pairs) cl.lights[cursor[p.tile]++] = p.light;
   });
 
   // Merge the chunks tile by tile, in chunk order.

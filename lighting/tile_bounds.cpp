@@ -31,9 +31,8 @@ int sliceOf(float z_min, float scale, float z) {
 uint32_t TileDepthBounds::sliceMask(float lo, float hi) const {
   if (empty() || hi < z_min || lo > z_max) return 0;
   if (!(z_max > z_min)) return ~0u;
-  const float scale = sliceScale(*this);
-  const int a = sliceOf(z_min, scale, std::max(lo, z_min));
-  const int b = sliceOf(z_min, scale, std::min(hi, z_max));
+  const int a = sliceOf(z_min, slice_scale, std::max(lo, z_min));
+  const int b = sliceOf(z_min, slice_scale, std::min(hi, z_max));
   const uint32_t upto_b = b == 31 ? ~0u : ((1u << (b + 1)) - 1u);
   return upto_b & ~((1u << a) - 1u);
 }
@@ -68,7 +67,11 @@ std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
       }
     }
     for (int tx = 0; tx < grid.tiles_x; ++tx) {
-      if (row[tx].z_min > row[tx].z_max) row[tx] = TileDepthBounds{};  // empty
+      if (row[tx].z_min > row[tx].z_max) {
+        row[tx] = TileDepthBounds{};  // empty
+      } else {
+        row[tx].slice_scale = sliceScale(row[tx]);
+      }
     }
     for (int y = y0; y < y1; ++y) {
       const float* const z = gb.view_depth.data() + gb.index(0, y);
@@ -77,10 +80,9 @@ std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
         TileDepthBounds& b = row[tx];
         if (b.empty()) continue;
         const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
-        const float scale = sliceScale(b);
         uint32_t mask = b.slice_mask;
         for (int x = x0; x < x1; ++x) {
-          if (isCovered(vis[x])) mask |= 1u << sliceOf(b.z_min, scale, z[x]);
+          if (isCovered(vis[x])) mask |= 1u << sliceOf(b.z_min, b.slice_scale, z[x]);
         }
         b.slice_mask = mask;
       }

@@ -25,6 +25,7 @@ struct LightingTileGrid {
 struct TileDepthBounds {
   float z_min = 0.0f, z_max = -1.0f;  // view depth; z_min > z_max: the tile shows nothing
   uint32_t slice_mask = 0;            // bit k: a surface in [z_min + k w, z_min + (k+1) w)
+  float slice_scale = 0.0f;           // 1 / w = 32 / (z_max - z_min); 0 for a degenerate range
   bool empty() const { return z_min > z_max; }
   // The slices a depth interval [lo, hi] touches (all 32 for a degenerate range).
   uint32_t sliceMask(float lo, float hi) const;
