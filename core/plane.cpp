@@ -34,30 +34,28 @@ void freePlane(void* p) { std::free(p); }
 
 namespace {
 
-// Fills [begin, end) of an array of T; a typed loop the compiler turns into
-// vector stores (a memcpy of elem_size bytes per element was a library
-// call per pixel: 45M calls for a fresh 1080p G-buffer).
-template <class T> void fillTyped(void* dst, const void* src, size_t begin, size_t end) {
-  T value;
-  std::memcpy(&value, src, sizeof(T));
-  T* const out = static_cast<T*>(dst);
-  std::fill(out + begin, out + end, value);
+// Fills elements [begin, end) with the value at src: one copy of it, then
+// copies of the filled prefix, doubling. A memcpy per element was a library
+// call per pixel (45M calls for a fresh 1080p G-buffer); these are a few
+// dozen large ones, and memcpy is free of the aliasing questions a typed
+// loop over another type's memory would raise.
+void fillRange(char* dst, const void* src, size_t elem_size, size_t begin, size_t end) {
+  if (begin >= end) return;
+  char* const out = dst + begin * elem_size;
+  const size_t total = (end - begin) * elem_size;
+  std::memcpy(out, src, elem_size);
+  for (size_t done = elem_size; done < total;) {
+    const size_t n = std::min(done, total - done);
+    std::memcpy(out + done, out, n);
+    done += n;
+  }
 }
 
 }  // namespace
 
 void fillPlane(void* dst, const void* src, size_t elem_size, size_t count) {
   auto fill = [&](size_t begin, size_t end) {
-    switch (elem_size) {
-      case 1: fillTyped<uint8_t>(dst, src, begin, end); return;
-      case 2: fillTyped<uint16_t>(dst, src, begin, end); return;
-      case 4: fillTyped<uint32_t>(dst, src, begin, end); return;
-      case 8: fillTyped<uint64_t>(dst, src, begin, end); return;
-      default: {
-        char* out = static_cast<char*>(dst);
-        for (size_t i = begin; i < end; ++i) std::memcpy(out + i * elem_size, src, elem_size);
-      }
-    }
+    fillRange(static_cast<char*>(dst), src, elem_size, begin, end);
   };
   if (count * elem_size < kParallelBytes) {
     fill(0, count);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <climits>
 #include <cstdint>
 #include <cstring>
 #include <iterator>
@@ -292,10 +293,11 @@ class TilePrimitives {
     if (index_.size() < pixels) index_.resize(pixels);
     size_t table_size = 64;
     while (table_size < 2 * pixels) table_size *= 2;  // load factor at most 1/2
-    if (table_.size() != table_size) {
+    if (table_.size() < table_size) {  // grows only: edge tiles reuse an interior tile's table
       table_.assign(table_size, Slot{});
       stamp_ = 0;
     }
+    table_size = table_.size();
     if (++stamp_ == 0) {  // wrapped: every slot's stamp could look live
       std::fill(table_.begin(), table_.end(), Slot{});
       stamp_ = 1;
@@ -343,8 +345,11 @@ class TilePrimitives {
     x0_ = rect.x0;
     y0_ = rect.y0;
   }
-  // The entry index of pixel (x, y) of the prepared tile; -1 where uncovered.
-  const int32_t* indexRow(int y) const { return index_.data() + size_t(y - y0_) * size_t(width_) - x0_; }
+  // The entry indices of row y from column x of the prepared tile; -1
+  // where uncovered.
+  const int32_t* index(int x, int y) const {
+    return index_.data() + size_t(y - y0_) * size_t(width_) + size_t(x - x0_);
+  }
   const PrimitiveResolve& entry(int32_t i) const { return entries_[size_t(i)]; }
   const PrimitiveResolve* entries() const { return entries_.data(); }
 
@@ -539,6 +544,23 @@ struct PixelResolver {
   }
 };
 
+// Whether some group of 8 pixels of a segment shows one primitive (and
+// background), the groups the SIMD kernel resolves. A segment of tiny
+// triangles has none, and goes straight to the scalar path.
+bool hasOnePrimitiveGroup(const int32_t* entry, int count) {
+  for (int g = 0; g < count; g += 8) {
+    int32_t first = -1;
+    bool one = true;
+    for (int i = g; i < std::min(count, g + 8) && one; ++i) {
+      if (entry[i] < 0) continue;
+      if (first < 0) first = entry[i];
+      one = entry[i] == first;
+    }
+    if (one && first >= 0) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 bool resolveKernelAvailable() {
@@ -571,7 +593,10 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   thread_local std::vector<double> column_a;
   column_a.resize(size_t(rect.x1 - rect.x0));
   for (int x = rect.x0; x < rect.x1; ++x) column_a[size_t(x - rect.x0)] = image_plane.a(camera, x);
-  const bool kernel = simd && perspective && !gouraud && resolveKernelAvailable();
+  // The kernel addresses entries by 32-bit byte offsets: at most one entry per pixel.
+  const bool kernel = simd && perspective && !gouraud && resolveKernelAvailable() &&
+                      size_t(rect.x1 - rect.x0) * size_t(rect.y1 - rect.y0) <
+                          size_t(INT32_MAX) / sizeof(PrimitiveResolve);
   ResolveSegmentInput segment;
   alignas(32) int32_t offset[kSegment];
   segment.entries = primitives.entries();
@@ -591,9 +616,9 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
     const DVec3 row_origin = eye + b * u;   // orthographic: o = row_origin + a r
     for (int x0 = rect.x0; x0 < rect.x1; x0 += kSegment) {
       const int x1 = std::min(rect.x1, x0 + kSegment);
-      const int32_t* const entry = primitives.indexRow(y) + x0;
+      const int32_t* const entry = primitives.index(x0, y);
       const double* const a = column_a.data() + (x0 - rect.x0);
-      if (kernel) {
+      if (kernel && hasOnePrimitiveGroup(entry, x1 - x0)) {
         // The kernel leaves the textured or vertex-coloured primitives and
         // the face-normal fallbacks to the scalar path.
         uint64_t redo = 0;
@@ -602,7 +627,6 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
           if (entry[i] >= 0 && primitives.entry(entry[i]).shaded) redo |= uint64_t(1) << i;
         }
         for (int i = x1 - x0; i < kSegment; ++i) offset[i] = -1;
-        segment.visibility = visibility + gb.index(x0, y);
         segment.count = x1 - x0;
         segment.x0 = x0;
         for (int k = 0; k < 3; ++k) segment.row_dir[k] = row_dir[k];

@@ -153,11 +153,12 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     for (int k = 0; k < 3; ++k) n[k] = _mm256_blendv_ps(n[k], _mm256_mul_ps(n[k], inv_len), unit);
     // The face-normal fallback is the scalar code's.
     redo |= uint64_t(covered & __mmask8(~_mm256_movemask_ps(unit))) << i;
-    // Back faces: n = -n (two-sided lighting).
-    const __m256i vis = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.visibility + i));
-    const __m256 back = _mm256_and_ps(
-        covered_f, _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_setzero_si256(), vis)));
-    for (int k = 0; k < 3; ++k) n[k] = _mm256_xor_ps(n[k], _mm256_and_ps(back, sign_f));
+    // Back faces: n = -n (two-sided lighting). Every covered lane shows this
+    // entry, whose visibility carries the back-face bit.
+    const uint32_t visibility = *reinterpret_cast<const uint32_t*>(g.entry + offsetof(PR, visibility));
+    if (visibility & kBackFaceBit) {
+      for (int k = 0; k < 3; ++k) n[k] = _mm256_xor_ps(n[k], sign_f);  // masked to covered below
+    }
     // view depth = dot(pos - eye, forward); +inf where uncovered
     const __m256 depth = dot3(_mm256_sub_ps(pos[0], ex), _mm256_sub_ps(pos[1], ey),
                               _mm256_sub_ps(pos[2], ez), fx, fy, fz);

@@ -23,7 +23,6 @@ namespace tessera::raster {
 struct ResolveSegmentInput {
   const PrimitiveResolve* entries;  // the tile's prepared primitives
   const int32_t* offset;      // per pixel: byte offset of its entry; < 0 where uncovered
-  const uint32_t* visibility; // per pixel
   int count = 0;              // pixels in the segment, at most kResolveSegment
   int x0 = 0;                 // the first pixel's column
   int width = 0;              // image width

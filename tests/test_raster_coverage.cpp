@@ -891,7 +891,9 @@ TEST(FrameGeometryReuse, BuildingIntoAUsedGeometryEqualsAFreshBuild) {
   for (Mesh& m : coloured.meshes) {
     m.colors.assign(m.positions.size(), Vec4(0.5f, 0.25f, 1.0f, 1.0f));
     m.tangents.assign(m.positions.size(), Vec4(1.0f, 0.0f, 0.0f, -1.0f));
+    m.texcoords.assign(m.positions.size(), Vec2(0.25f, 0.75f));
   }
+  coloured.materials[1].alpha_mode = AlphaMode::Mask;  // texcoords and has_masked
   const Scene plain = RandomScene(700, 13u);
   const FrameCamera cam_c = makeFrameCamera(*coloured.camera, 200, 150);
   const FrameCamera cam_p = makeFrameCamera(*plain.camera, 90, 70);
@@ -901,6 +903,8 @@ TEST(FrameGeometryReuse, BuildingIntoAUsedGeometryEqualsAFreshBuild) {
     const FrameCamera* camera;
   } frames[] = {{&coloured, &cam_c}, {&plain, &cam_p}, {&coloured, &cam_c}, {&plain, &cam_p}};
   for (const auto& f : frames) {
+    reused.vertex_colour_front.assign(7, Vec3(1.0f));  // as a Gouraud frame leaves them
+    reused.vertex_colour_back.assign(7, Vec3(1.0f));
     ASSERT_TRUE(bool(buildFrameGeometry(*f.scene, *f.camera, reused)));
     Expected<FrameGeometry> fresh = buildFrameGeometry(*f.scene, *f.camera);
     ASSERT_TRUE(bool(fresh));
@@ -915,12 +919,18 @@ TEST(FrameGeometryReuse, BuildingIntoAUsedGeometryEqualsAFreshBuild) {
     EXPECT_EQ(reused.vertices, fresh->vertices);
     EXPECT_EQ(reused.material, fresh->material);
     EXPECT_EQ(reused.materials.size(), fresh->materials.size());
-    EXPECT_EQ(reused.material_textures.size(), fresh->material_textures.size());
+    ASSERT_EQ(reused.material_textures.size(), fresh->material_textures.size());
+    for (size_t m = 0; m < reused.material_textures.size(); ++m) {
+      EXPECT_EQ(reused.material_textures[m].masked, fresh->material_textures[m].masked);
+      EXPECT_EQ(reused.material_textures[m].textured, fresh->material_textures[m].textured);
+    }
     EXPECT_EQ(reused.has_masked, fresh->has_masked);
     EXPECT_TRUE(reused.vertex_colour_front.empty() && reused.vertex_colour_back.empty());
     EXPECT_EQ(reused.world_to_clip, fresh->world_to_clip);
   }
   EXPECT_TRUE(reused.color.empty());  // the plain scene came last
+  EXPECT_TRUE(reused.texcoord0.empty());
+  EXPECT_FALSE(reused.has_masked);
 }
 
 // The SIMD resolve kernel (gbuffer/resolve_kernel.h) against the scalar
@@ -929,12 +939,12 @@ TEST(FrameGeometryReuse, BuildingIntoAUsedGeometryEqualsAFreshBuild) {
 // of a two-sided material, clipped ones, a mesh with vertex colours (left
 // to the scalar path), tile sizes whose segments end in partial vectors.
 TEST(ResolveKernel, WritesTheScalarResolvesBits) {
-  if (!raster::resolveKernelAvailable() || !raster::rasterIsaAvailable(raster::RasterIsa::Avx512)) {
-    std::printf("skipping: no AVX-512 resolve kernel in this build or on this CPU\n");
-    return;
-  }
+  if (!raster::resolveKernelAvailable() || !raster::rasterIsaAvailable(raster::RasterIsa::Avx512))
+    GTEST_SKIP() << "no AVX-512 resolve kernel in this build or on this CPU";
   Scene scene = RandomScene(6000, 31u);
-  scene.meshes[1].colors.assign(scene.meshes[1].positions.size(), Vec4(0.9f, 0.5f, 0.25f, 1.0f));
+  // Mesh 0 coloured (scalar path); mesh 1, double-sided, through the kernel
+  // with its back faces.
+  scene.meshes[0].colors.assign(scene.meshes[0].positions.size(), Vec4(0.9f, 0.5f, 0.25f, 1.0f));
   constexpr int kW = 203, kH = 151;
   const FrameCamera camera = makeFrameCamera(*scene.camera, kW, kH);
   Expected<FrameGeometry> g = buildFrameGeometry(scene, camera);
@@ -948,6 +958,10 @@ TEST(ResolveKernel, WritesTheScalarResolvesBits) {
     const GBufferPassStats sa = renderGBuffer(*g, camera, simd, a);
     renderGBuffer(*g, camera, scalar, b);
     EXPECT_GT(sa.bins.triangles_drawn, 2000u);
+    size_t back_faces = 0;
+    for (size_t p = 0; p < a.pixelCount(); ++p)
+      back_faces += isCovered(a.visibility[p]) && isBackFace(a.visibility[p]);
+    EXPECT_GT(back_faces, 1000u);
     const std::string what = "tile " + std::to_string(tile);
     EXPECT_TRUE(SameBits(a.visibility, b.visibility)) << what;
     EXPECT_TRUE(SameBits(a.view_depth, b.view_depth)) << what;

@@ -133,7 +133,7 @@ TEST(ShadeTile, ViewVectorsAndCompositionMatchTheirFormulas) {
   }
   const float eye[3] = {3.0f, -7.0f, 120.0f}, ambient[3] = {0.1f, 0.2f, 0.3f};
   for (KernelIsa isa : {KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512}) {
-    if (!kernelAvailable(isa)) {
+    if (!kernelAvailable(isa)) {  // the scalar kernel always is: the test never passes empty
       std::printf("skipping %s: not built or not supported by this CPU\n",
                   std::string(isaName(isa)).c_str());
       continue;
