@@ -1,10 +1,15 @@
 // The G-buffer pass alone (vertex stage, bin, raster, resolve) on two
-// threads (a oneTBB arena pins the worker count), at 1920x1080, on four
+// threads (a oneTBB arena pins the worker count), at 1920x1080, on five
 // loads that stress different parts of the rasterizer:
 //
 //   TinyTriangles1M     1M triangles of about 2 px each (a jittered grid):
 //                       per-triangle cost, the small-triangle path
-//   SphereField250k     400 UV spheres, 250,880 triangles: a typical scene
+//   SphereField240k     400 UV spheres of 25 x 12 quads, 240,000 triangles:
+//                       the issue's ~250k-triangle scene (fresh-buffer and
+//                       reference-walk variants below use it too)
+//   SphereField1254k    the same field with 56 x 28 quads per sphere,
+//                       1,254,400 triangles of 1-10 px (named SphereField250k
+//                       in earlier results, whose triangle count was wrong)
 //   LightingField258k   the many-light benchmark's scene (bench/many_lights_scene.h:
 //                       ground plane, spheres, boxes, 258,402 triangles), the
 //                       "field-like scene" whose llvmpipe G-buffer pass issue 5
@@ -22,8 +27,9 @@
 // G-buffer. Variants:
 // FreshGBuffer allocates (and first touches) the 182 MB G-buffer and the
 // vertex arrays every frame, as a one-frame CLI run does; FreshBins bins into
-// a fresh arena (renderGBuffer) from fresh vertex arrays every frame; Reference uses the per-pixel reference walk instead
-// of the SIMD kernel. bin_cpu_ms is binning's share of cpu_ms.
+// a fresh arena (renderGBuffer) from fresh vertex arrays every frame;
+// Reference uses the per-pixel reference walk (and the scalar resolve)
+// instead of the SIMD kernels. bin_cpu_ms is binning's share of cpu_ms.
 //
 //   build/bench/tessera_bench_gbuffer --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <cmath>
@@ -213,21 +219,25 @@ void BM_GBuffer_TinyTriangles1M(benchmark::State& state) {
   static const Scene scene = tinyTriangles();
   runGBuffer(state, scene, Reuse::Both);
 }
-void BM_GBuffer_SphereField250k(benchmark::State& state) {
-  static const Scene scene = sphereField(20, 56);  // 400 x 56 x 28 x 2 = 250,880 triangles
+void BM_GBuffer_SphereField240k(benchmark::State& state) {
+  static const Scene scene = sphereField(20, 25);  // 400 spheres x 25 x 12 x 2 = 240,000 triangles
   runGBuffer(state, scene, Reuse::Both);
 }
-void BM_GBuffer_SphereField250kFreshGBuffer(benchmark::State& state) {
-  static const Scene scene = sphereField(20, 56);
+void BM_GBuffer_SphereField240kFreshGBuffer(benchmark::State& state) {
+  static const Scene scene = sphereField(20, 25);
   runGBuffer(state, scene, Reuse::FreshGBuffer);
 }
-void BM_GBuffer_SphereField250kFreshBins(benchmark::State& state) {
-  static const Scene scene = sphereField(20, 56);
+void BM_GBuffer_SphereField240kFreshBins(benchmark::State& state) {
+  static const Scene scene = sphereField(20, 25);
   runGBuffer(state, scene, Reuse::FreshBins);
 }
-void BM_GBuffer_SphereField250kReference(benchmark::State& state) {
-  static const Scene scene = sphereField(20, 56);
+void BM_GBuffer_SphereField240kReference(benchmark::State& state) {
+  static const Scene scene = sphereField(20, 25);
   runGBuffer(state, scene, Reuse::Both, raster::RasterIsa::Reference);
+}
+void BM_GBuffer_SphereField1254k(benchmark::State& state) {
+  static const Scene scene = sphereField(20, 56);  // 400 x 56 x 28 x 2 = 1,254,400 triangles
+  runGBuffer(state, scene, Reuse::Both);
 }
 void BM_GBuffer_LightingField258k(benchmark::State& state) {
   static const Scene scene = bench::fieldScene();
@@ -239,10 +249,11 @@ void BM_GBuffer_LargeOverdraw1k(benchmark::State& state) {
 }
 
 BENCHMARK(BM_GBuffer_TinyTriangles1M)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_GBuffer_SphereField250k)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_GBuffer_SphereField250kFreshGBuffer)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_GBuffer_SphereField250kFreshBins)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_GBuffer_SphereField250kReference)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GBuffer_SphereField240k)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GBuffer_SphereField240kFreshGBuffer)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GBuffer_SphereField240kFreshBins)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GBuffer_SphereField240kReference)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_GBuffer_SphereField1254k)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_LightingField258k)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_GBuffer_LargeOverdraw1k)->Unit(benchmark::kMillisecond)->UseRealTime();
 
