@@ -544,23 +544,6 @@ struct PixelResolver {
   }
 };
 
-// Whether some group of 8 pixels of a segment shows one primitive (and
-// background), the groups the SIMD kernel resolves. A segment of tiny
-// triangles has none, and goes straight to the scalar path.
-bool hasOnePrimitiveGroup(const int32_t* entry, int count) {
-  for (int g = 0; g < count; g += 8) {
-    int32_t first = -1;
-    bool one = true;
-    for (int i = g; i < std::min(count, g + 8) && one; ++i) {
-      if (entry[i] < 0) continue;
-      if (first < 0) first = entry[i];
-      one = entry[i] == first;
-    }
-    if (one && first >= 0) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 bool resolveKernelAvailable() {
@@ -618,7 +601,7 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
       const int x1 = std::min(rect.x1, x0 + kSegment);
       const int32_t* const entry = primitives.index(x0, y);
       const double* const a = column_a.data() + (x0 - rect.x0);
-      if (kernel && hasOnePrimitiveGroup(entry, x1 - x0)) {
+      if (kernel) {
         // The kernel leaves the textured or vertex-coloured primitives and
         // the face-normal fallbacks to the scalar path.
         uint64_t redo = 0;

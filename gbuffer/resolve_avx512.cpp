@@ -21,14 +21,30 @@ inline __m256 dot3(__m256 ax, __m256 ay, __m256 az, __m256 bx, __m256 by, __m256
                        _mm256_mul_ps(az, bz));
 }
 
-// One primitive entry's fields, broadcast to every lane.
-struct Broadcast {
-  const char* entry;
+// The primitive entries of a group of 8 pixels, at most kMaxEntries of
+// them: each field is a broadcast of the first entry's value, then each
+// further entry's value blended into its lanes. Per lane that is exactly
+// the value the scalar path reads, and for the 1-3 primitives a group of
+// small triangles shows it is far cheaper than gathers (measured slower
+// than the scalar code) or the scalar path itself.
+constexpr int kMaxEntries = 4;
+struct GroupEntries {
+  const char* entry[kMaxEntries];
+  __mmask8 lanes[kMaxEntries];      // the lanes showing entry j
+  __m256 lane_mask[kMaxEntries];    // the same as float vector masks
+  int count = 0;
   __m512d d(size_t field) const {
-    return _mm512_set1_pd(*reinterpret_cast<const double*>(entry + field));
+    __m512d v = _mm512_set1_pd(*reinterpret_cast<const double*>(entry[0] + field));
+    for (int j = 1; j < count; ++j)
+      v = _mm512_mask_mov_pd(v, lanes[j], _mm512_set1_pd(*reinterpret_cast<const double*>(entry[j] + field)));
+    return v;
   }
   __m256 f(size_t field) const {
-    return _mm256_set1_ps(*reinterpret_cast<const float*>(entry + field));
+    __m256 v = _mm256_set1_ps(*reinterpret_cast<const float*>(entry[0] + field));
+    for (int j = 1; j < count; ++j)
+      v = _mm256_blendv_ps(v, _mm256_set1_ps(*reinterpret_cast<const float*>(entry[j] + field)),
+                           lane_mask[j]);
+    return v;
   }
 };
 
@@ -70,19 +86,26 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
       for (int k = 1; k < kResolveKernelPlanes; ++k) _mm256_storeu_ps(out + k * kResolveSegment, zero_f);
       continue;
     }
-    // The covered pixels must all show one primitive, whose constants are
-    // then broadcast; gathering them per lane cost more than the scalar
-    // path saves (measured on a field of 1-10 pixel triangles), so a group
-    // of several primitives goes back to the scalar path.
-    const int first = __builtin_ctz(covered);
-    const __m256i same_i = _mm256_cmpeq_epi32(offset, _mm256_set1_epi32(in.offset[i + first]));
-    if ((__mmask8(_mm256_movemask_ps(_mm256_castsi256_ps(same_i))) & covered) != covered) {
+    // The group's distinct primitives, first lane first; more than
+    // kMaxEntries go back to the scalar path.
+    GroupEntries g;
+    __mmask8 left = covered;
+    while (left != 0 && g.count < kMaxEntries) {
+      const int32_t at = in.offset[i + __builtin_ctz(left)];
+      const __m256 same =
+          _mm256_castsi256_ps(_mm256_and_si256(covered_i, _mm256_cmpeq_epi32(offset, _mm256_set1_epi32(at))));
+      g.entry[g.count] = base + at;
+      g.lanes[g.count] = __mmask8(_mm256_movemask_ps(same));
+      g.lane_mask[g.count] = same;
+      left &= __mmask8(~g.lanes[g.count]);
+      ++g.count;
+    }
+    if (left != 0) {
       redo |= uint64_t(covered) << i;
       _mm256_storeu_ps(out, inf_f);  // the uncovered lanes' empty values
       for (int k = 1; k < kResolveKernelPlanes; ++k) _mm256_storeu_ps(out + k * kResolveSegment, zero_f);
       continue;
     }
-    const Broadcast g{base + in.offset[i + first]};
 
     // ndc_x = 2.0 * (x + 0.5) / width - 1.0; a = ndc_x * half_width
     const __m512d x = _mm512_cvtepi32_pd(_mm256_add_epi32(_mm256_set1_epi32(in.x0 + i), lane));
@@ -153,12 +176,15 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     for (int k = 0; k < 3; ++k) n[k] = _mm256_blendv_ps(n[k], _mm256_mul_ps(n[k], inv_len), unit);
     // The face-normal fallback is the scalar code's.
     redo |= uint64_t(covered & __mmask8(~_mm256_movemask_ps(unit))) << i;
-    // Back faces: n = -n (two-sided lighting). Every covered lane shows this
-    // entry, whose visibility carries the back-face bit.
-    const uint32_t visibility = *reinterpret_cast<const uint32_t*>(g.entry + offsetof(PR, visibility));
-    if (visibility & kBackFaceBit) {
-      for (int k = 0; k < 3; ++k) n[k] = _mm256_xor_ps(n[k], sign_f);  // masked to covered below
+    // Back faces: n = -n (two-sided lighting), in the lanes of each entry
+    // whose visibility carries the back-face bit.
+    __m256 back = zero_f;
+    for (int j = 0; j < g.count; ++j) {
+      const uint32_t visibility =
+          *reinterpret_cast<const uint32_t*>(g.entry[j] + offsetof(PR, visibility));
+      if (visibility & kBackFaceBit) back = _mm256_or_ps(back, g.lane_mask[j]);
     }
+    for (int k = 0; k < 3; ++k) n[k] = _mm256_xor_ps(n[k], _mm256_and_ps(back, sign_f));
     // view depth = dot(pos - eye, forward); +inf where uncovered
     const __m256 depth = dot3(_mm256_sub_ps(pos[0], ex), _mm256_sub_ps(pos[1], ey),
                               _mm256_sub_ps(pos[2], ez), fx, fy, fz);

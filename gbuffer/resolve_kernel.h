@@ -1,11 +1,11 @@
 // The resolve's per-pixel arithmetic in SIMD, for the common case: a
 // perspective camera and primitives whose coefficients are their material's
 // (no texture, no vertex colour), without Gouraud colours. Eight pixels per
-// step that show one primitive (the inside of any triangle wider than a few
-// pixels), its constants broadcast: the barycentrics and the position in
-// double (8 lanes of AVX-512), the rest in float. Groups of pixels from
-// several primitives go back to the scalar path: gathering their constants
-// lane by lane was measured slower than the scalar code.
+// step: the barycentrics and the position in double (8 lanes of AVX-512),
+// the rest in float. The pixels of a group show at most four primitives
+// (more go back to the scalar path), whose constants are broadcast and
+// blended lane by lane: gathering them per lane was measured slower than
+// the scalar code.
 //
 // The kernel repeats resolve.cpp's scalar expressions operation for
 // operation, in the same order, without contraction (-ffp-contract=off on
