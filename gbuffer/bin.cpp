@@ -10,6 +10,7 @@
 #include "gbuffer/clip.h"
 #include "gbuffer/limits.h"
 #include "gbuffer/pass_clock.h"
+#include "gbuffer/tile_divider.h"
 
 namespace tessera::raster {
 
@@ -33,15 +34,6 @@ bool isFiniteClip(const Vec4& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::isfinite(v.w);
 }
 
-// n / tile_size for pixel coordinates 0 <= n < 2^16 by a multiply: with
-// m = ceil(2^32 / d), n m / 2^32 exceeds n / d by less than n / 2^32 < 1 / d,
-// too little to reach the next integer, so the floor is exact.
-struct TileDivider {
-  uint64_t m;
-  explicit TileDivider(int d) : m(((uint64_t(1) << 32) + uint64_t(d) - 1) / uint64_t(d)) {}
-  uint32_t operator()(int32_t n) const { return uint32_t((uint64_t(uint32_t(n)) * m) >> 32); }
-};
-static_assert(kMaxImageSide <= (1 << 16));
 
 // The tiles a set-up triangle's pixel box touches.
 struct TileSpan {

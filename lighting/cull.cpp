@@ -6,6 +6,8 @@
 
 #include <tbb/parallel_for.h>
 
+#include "gbuffer/tile_divider.h"
+
 namespace tessera {
 namespace {
 
@@ -126,6 +128,7 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
   const size_t per_chunk = lightsPerChunk(n);
   const size_t chunk_count = (n + per_chunk - 1) / per_chunk;
   std::vector<ChunkLists> chunks(chunk_count);
+  const raster::TileDivider tile_of(grid.tile);
 
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
     struct Pair {
@@ -143,10 +146,10 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
         PixelRect r;
         if (!screenRect(camera, cv, double(b.radius), r)) continue;
         // screenRect guarantees overlap with the image; clamp before converting.
-        tx0 = int(std::max(r.x0, 0.0)) / grid.tile;
-        ty0 = int(std::max(r.y0, 0.0)) / grid.tile;
-        tx1 = int(std::min(r.x1, grid.width - 1.0)) / grid.tile;
-        ty1 = int(std::min(r.y1, grid.height - 1.0)) / grid.tile;
+        tx0 = int(tile_of(int32_t(std::max(r.x0, 0.0))));
+        ty0 = int(tile_of(int32_t(std::max(r.y0, 0.0))));
+        tx1 = int(tile_of(int32_t(std::min(r.x1, grid.width - 1.0))));
+        ty1 = int(tile_of(int32_t(std::min(r.y1, grid.height - 1.0))));
         const float depth = -cv.z;  // view depth along the camera's forward axis
         lo = depth - b.radius;
         hi = depth + b.radius;
