@@ -104,16 +104,20 @@ void BM_Lighting(benchmark::State& state, CullingMode mode) {
 // The dense case: every light reaches every pixel (point lights of range
 // 1000 over a 48-unit field), so every counted evaluation is real work and
 // the efficiency figure is the kernel's own.
-void BM_LightingDense(benchmark::State& state) {
-  Field& f = field();
+LightSet denseLights(const Field& f, int count) {
   Scene scene = f.scene;
-  addFieldLights(scene, int(state.range(0)));
+  addFieldLights(scene, count);
   for (Light& l : scene.lights) {
     l.type = LightType::Point;
     l.range = 1000.0f;
     l.attenuation = Vec3(1.0f, 0.0f, 0.0005f);
   }
-  const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
+  return prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
+}
+
+void BM_LightingDense(benchmark::State& state) {
+  Field& f = field();
+  const LightSet lights = denseLights(f, int(state.range(0)));
   LightingOptions options;
   options.culling = CullingMode::None;
   RgbaImage image;
@@ -141,14 +145,7 @@ void BM_LightingDense(benchmark::State& state) {
 // pass's gather and write-back.
 void BM_LightingKernelDense(benchmark::State& state) {
   Field& f = field();
-  Scene scene = f.scene;
-  addFieldLights(scene, int(state.range(0)));
-  for (Light& l : scene.lights) {
-    l.type = LightType::Point;
-    l.range = 1000.0f;
-    l.attenuation = Vec3(1.0f, 0.0f, 0.0005f);
-  }
-  const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
+  const LightSet lights = denseLights(f, int(state.range(0)));
   const LightSoA soa = makeLightSoA(lights);
   std::vector<uint32_t> ids(lights.lights.size());
   for (size_t i = 0; i < ids.size(); ++i) ids[i] = uint32_t(i);
