@@ -12,25 +12,17 @@
 #include "core/cpu_features.h"
 #include "gbuffer/resolve_kernel.h"
 
-
 #if defined(__SSE2__)
 #include <immintrin.h>
 #endif
 
 namespace tessera::raster {
+namespace {
 
-bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, const DVec3& p2,
-                             DVec3& bary) {
-  // Moller-Trumbore without the inside test.
-  const DVec3 e1 = p1 - p0, e2 = p2 - p0;
-  const DVec3 pv = glm::cross(ray.direction, e2);
-  const double det = glm::dot(e1, pv);
-  if (det == 0.0 || !std::isfinite(det)) return false;
-  const double inv = 1.0 / det;
-  const DVec3 tv = ray.origin - p0;
-  double b1 = glm::dot(tv, pv) * inv;
-  const DVec3 qv = glm::cross(tv, e1);
-  double b2 = glm::dot(ray.direction, qv) * inv;
+// (b0, b1, b2) = (1 - b1 - b2, b1, b2), clamped to the triangle when the
+// sample lies a little outside it (snapping moves samples by up to half a
+// subpixel); false when nothing is left of it (bary is then untouched).
+bool clampBarycentrics(double b1, double b2, DVec3& bary) {
   double b0 = 1.0 - b1 - b2;
   if (b0 < 0.0 || b1 < 0.0 || b2 < 0.0) {
     b0 = std::max(b0, 0.0);
@@ -46,6 +38,20 @@ bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, c
   return true;
 }
 
+}  // namespace
+
+bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, const DVec3& p2,
+                             DVec3& bary) {
+  // Moller-Trumbore without the inside test.
+  const DVec3 e1 = p1 - p0, e2 = p2 - p0;
+  const DVec3 pv = glm::cross(ray.direction, e2);
+  const double det = glm::dot(e1, pv);
+  if (det == 0.0 || !std::isfinite(det)) return false;
+  const double inv = 1.0 / det;
+  const DVec3 tv = ray.origin - p0;
+  const DVec3 qv = glm::cross(tv, e1);
+  return clampBarycentrics(glm::dot(tv, pv) * inv, glm::dot(ray.direction, qv) * inv, bary);
+}
 
 void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
                       bool gouraud, uint32_t vis, PrimitiveResolve& r) {
@@ -141,22 +147,6 @@ Vec3 PrimitiveResolve::faceNormal() const {
 
 namespace {
 
-// Clamps (b0, b1, b2) to the triangle as rayTriangleBarycentrics does.
-bool clampBarycentrics(double b1, double b2, DVec3& bary) {
-  double b0 = 1.0 - b1 - b2;
-  if (b0 < 0.0 || b1 < 0.0 || b2 < 0.0) {
-    b0 = std::max(b0, 0.0);
-    b1 = std::max(b1, 0.0);
-    b2 = std::max(b2, 0.0);
-    const double sum = b0 + b1 + b2;
-    if (!(sum > 0.0)) return false;
-    b0 /= sum;
-    b1 /= sum;
-    b2 /= sum;
-  }
-  bary = DVec3(b0, b1, b2);
-  return true;
-}
 
 // The image plane a pixel's ray goes through: pixel (x, y) is the point
 // (a, b) = ((2 (x + 1/2) / width - 1) hw, (1 - 2 (y + 1/2) / height) hh),
@@ -546,14 +536,8 @@ struct PixelResolver {
 
 }  // namespace
 
-bool resolveKernelAvailable() {
-#if TESSERA_HAVE_AVX512
-  static const bool available = cpuHasAvx512f();
-  return available;
-#else
-  return false;
-#endif
-}
+// The kernel is built and chosen with the AVX-512 tile walk.
+bool resolveKernelAvailable() { return rasterIsaAvailable(RasterIsa::Avx512); }
 
 void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRect& rect,
                  GBuffer& gb, bool simd) {
