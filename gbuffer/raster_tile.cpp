@@ -97,8 +97,13 @@ uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, GBuffer& g
   return rasterTriangle(s, rect, gbuffer.depth.data(), gbuffer.visibility.data(), gbuffer.width);
 }
 
-uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, float* depth,
-                        uint32_t* visibility, int width) {
+namespace {
+
+// The per-pixel reference walk; `accepts(x, y)` is asked after a fragment
+// passes the depth test (the cheaper test first; the result is the same).
+template <class Accept>
+uint64_t walkReference(const TriangleSetup& s, const TileRect& rect, float* depth,
+                       uint32_t* visibility, int width, const Accept& accepts) {
   const int x_begin = std::max(s.min_x, rect.x0), x_end = std::min(s.max_x + 1, rect.x1);
   const int y_begin = std::max(s.min_y, rect.y0), y_end = std::min(s.max_y + 1, rect.y1);
   if (x_begin >= x_end || y_begin >= y_end) return 0;
@@ -126,7 +131,7 @@ uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, float* dep
         ++fragments;
         const float z = s.depth0 + s.depth_dx * (float(x) + 0.5f - s.x0f) + s.depth_dy * dy;
         const size_t p = row + size_t(x);
-        if (z > depth[p]) {
+        if (z > depth[p] && accepts(x, y)) {
           depth[p] = z;
           visibility[p] = s.visibility;
         }
@@ -140,45 +145,17 @@ uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, float* dep
   return fragments;
 }
 
+}  // namespace
+
+uint64_t rasterTriangle(const TriangleSetup& s, const TileRect& rect, float* depth,
+                        uint32_t* visibility, int width) {
+  return walkReference(s, rect, depth, visibility, width, [](int, int) { return true; });
+}
+
 uint64_t rasterMaskedTriangle(const TriangleSetup& s, const TileRect& rect, float* depth,
                               uint32_t* visibility, int width, const AlphaTest& alpha) {
-  const int x_begin = std::max(s.min_x, rect.x0), x_end = std::min(s.max_x + 1, rect.x1);
-  const int y_begin = std::max(s.min_y, rect.y0), y_end = std::min(s.max_y + 1, rect.y1);
-  if (x_begin >= x_end || y_begin >= y_end) return 0;
-  // As rasterTriangle, operation for operation, plus the alpha test after
-  // the depth test (the cheaper one first; the result is the same).
-  int64_t row_e[3], step_x[3], step_y[3];
-  const int64_t cx = int64_t(x_begin) * kSubpixelScale + kSubpixelScale / 2;
-  const int64_t cy = int64_t(y_begin) * kSubpixelScale + kSubpixelScale / 2;
-  for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3;
-    const int64_t dx = int64_t(s.x[j]) - s.x[i], dy = int64_t(s.y[j]) - s.y[i];
-    row_e[i] = dx * (cy - s.y[i]) - dy * (cx - s.x[i]) + s.bias[i];
-    step_x[i] = -dy * kSubpixelScale;
-    step_y[i] = dx * kSubpixelScale;
-  }
-  uint64_t fragments = 0;
-  for (int y = y_begin; y < y_end; ++y) {
-    int64_t e0 = row_e[0], e1 = row_e[1], e2 = row_e[2];
-    const float dy = float(y) + 0.5f - s.y0f;
-    const size_t row = size_t(y) * size_t(width);
-    for (int x = x_begin; x < x_end; ++x) {
-      if ((e0 | e1 | e2) >= 0) {
-        ++fragments;
-        const float z = s.depth0 + s.depth_dx * (float(x) + 0.5f - s.x0f) + s.depth_dy * dy;
-        const size_t p = row + size_t(x);
-        if (z > depth[p] && alpha.passes(x, y)) {
-          depth[p] = z;
-          visibility[p] = s.visibility;
-        }
-      }
-      e0 += step_x[0];
-      e1 += step_x[1];
-      e2 += step_x[2];
-    }
-    for (int i = 0; i < 3; ++i) row_e[i] += step_y[i];
-  }
-  return fragments;
+  return walkReference(s, rect, depth, visibility, width,
+                       [&alpha](int x, int y) { return alpha.passes(x, y); });
 }
 
 void clearTile(const TileRect& rect, GBuffer& gbuffer) {
