@@ -22,8 +22,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "base64.h"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
+using tessera::base64;
 
 namespace {
 
@@ -36,23 +39,6 @@ namespace {
 // exporter writes.
 constexpr double kInfMarker = 123456.5;
 constexpr double kNanMarker = 654321.5;
-
-std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char kAlphabet[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t b0 = bytes[i];
-    const uint32_t b1 = i + 1 < bytes.size() ? bytes[i + 1] : 0;
-    const uint32_t b2 = i + 2 < bytes.size() ? bytes[i + 2] : 0;
-    const uint32_t triple = (b0 << 16) | (b1 << 8) | b2;
-    out += kAlphabet[(triple >> 18) & 63];
-    out += kAlphabet[(triple >> 12) & 63];
-    out += i + 1 < bytes.size() ? kAlphabet[(triple >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? kAlphabet[triple & 63] : '=';
-  }
-  return out;
-}
 
 template <class T>
 void append(std::vector<uint8_t>& bytes, T value) {

@@ -20,6 +20,8 @@
 #include "gbuffer/gbuffer.h"
 #include "core/scene.h"
 
+#include "base64.h"
+
 namespace tessera {
 namespace {
 
@@ -38,23 +40,6 @@ void expectVec3Near(const Vec3& actual, const Vec3& expected, float tolerance = 
 }
 
 Vec3 transformPoint(const Mat4& m, const Vec3& p) { return Vec3(m * Vec4(p, 1.0f)); }
-
-std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char kAlphabet[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t b0 = bytes[i];
-    const uint32_t b1 = i + 1 < bytes.size() ? bytes[i + 1] : 0;
-    const uint32_t b2 = i + 2 < bytes.size() ? bytes[i + 2] : 0;
-    const uint32_t triple = (b0 << 16) | (b1 << 8) | b2;
-    out += kAlphabet[(triple >> 18) & 63];
-    out += kAlphabet[(triple >> 12) & 63];
-    out += i + 1 < bytes.size() ? kAlphabet[(triple >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? kAlphabet[triple & 63] : '=';
-  }
-  return out;
-}
 
 template <class T>
 void appendBytes(std::vector<uint8_t>& bytes, const T& value) {
@@ -1106,7 +1091,6 @@ TEST_F(GltfSampleModels, GdxSpotLightTestHasOneSpotLight) {
   expectVec3Near(spot.position, {1.4642665f, 3.7217090f, -1.5675578f});
   EXPECT_NEAR(glm::length(spot.direction), 1.0f, 1e-5f);
 }
-
 
 // --- limits and the path policy (core/path_policy.h, core/resource_budget.h) ---
 

@@ -29,6 +29,7 @@
 #include "gbuffer/raster_tile.h"
 #include "gbuffer/resolve.h"
 #include "gbuffer/setup.h"
+#include "random_triangles.h"
 
 namespace tessera {
 namespace {
@@ -696,26 +697,7 @@ TEST(RasterCoverage, DepthAndPositionMatchRayPlaneIntersection) {
 
 Scene RandomScene(int triangles, uint32_t seed) {
   Scene scene = MakeScene();
-  Material two_sided = phongMaterial(Vec3(0.2f, 0.7f, 0.3f), Vec3(0.5f), 32.0f);
-  two_sided.double_sided = true;
-  scene.materials.push_back(two_sided);
-  scene.meshes.emplace_back();
-  scene.meshes[1].material = 1;
-  scene.instances.push_back(MeshInstance{1, Mat4(1.0f)});
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  for (int t = 0; t < triangles; ++t) {
-    Mesh& mesh = scene.meshes[t % 2];
-    const Vec3 c(3.0f * u(rng), 2.5f * u(rng), -6.0f + 4.0f * u(rng));
-    const float size = 0.05f + 0.7f * (u(rng) + 1.0f);
-    for (int k = 0; k < 3; ++k) {
-      Vec3 p = c + size * Vec3(u(rng), u(rng), u(rng));
-      if (t % 97 == 0 && k == 0) p.z = 1.0f;  // some cross the near plane
-      mesh.indices.push_back(uint32_t(mesh.positions.size()));
-      mesh.positions.push_back(p);
-      mesh.normals.push_back(glm::normalize(Vec3(u(rng), u(rng), 1.5f)));
-    }
-  }
+  addRandomTriangles(scene, triangles, seed);
   return scene;
 }
 

@@ -36,29 +36,13 @@
 #include "core/gltf_loader.h"
 #include "core/render.h"
 #include "core/texture.h"
+#include "base64.h"
 
 namespace tessera {
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-
-std::string base64(const std::vector<uint8_t>& bytes) {
-  static const char kAlphabet[] =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  for (size_t i = 0; i < bytes.size(); i += 3) {
-    const uint32_t b0 = bytes[i];
-    const uint32_t b1 = i + 1 < bytes.size() ? bytes[i + 1] : 0;
-    const uint32_t b2 = i + 2 < bytes.size() ? bytes[i + 2] : 0;
-    const uint32_t triple = (b0 << 16) | (b1 << 8) | b2;
-    out += kAlphabet[(triple >> 18) & 63];
-    out += kAlphabet[(triple >> 12) & 63];
-    out += i + 1 < bytes.size() ? kAlphabet[(triple >> 6) & 63] : '=';
-    out += i + 2 < bytes.size() ? kAlphabet[triple & 63] : '=';
-  }
-  return out;
-}
 
 // An RGBA8 image, row 0 at the top, as a PNG data URI.
 std::string pngUri(const std::vector<uint8_t>& rgba, int w, int h) {
