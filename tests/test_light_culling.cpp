@@ -84,7 +84,9 @@ TEST(LightCulling, ClustersEvaluateNoMoreLightsThanTilesAndTilesNoMoreThanNone) 
   EXPECT_LE(sum_clusters, sum_tiles);
   // Distant lights are in every covered pixel's list.
   for (size_t i = 0; i < none.size(); ++i) {
-    if (isCovered(ls.gbuffer.visibility[i])) ASSERT_GE(clusters[i], 2.0f);
+    if (isCovered(ls.gbuffer.visibility[i])) {
+      ASSERT_GE(clusters[i], 2.0f);
+    }
   }
 }
 

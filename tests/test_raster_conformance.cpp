@@ -89,8 +89,12 @@ TEST(RasterConformance, VerticesAMillionUnitsAwayCoverTheViewWithoutStrayPixels)
       const bool covered = isCovered(f.gbuffer.visibility[f.gbuffer.index(x, y)]);
       // The horizon of an infinite floor is the image's middle row boundary;
       // the floor ends 1e6 away, a hair below it (1e-6 rad: far under a pixel).
-      if (y >= kH / 2 + 1) EXPECT_TRUE(covered) << x << "," << y;
-      if (y < kH / 2) EXPECT_FALSE(covered) << x << "," << y;
+      if (y >= kH / 2 + 1) {
+        EXPECT_TRUE(covered) << x << "," << y;
+      }
+      if (y < kH / 2) {
+        EXPECT_FALSE(covered) << x << "," << y;
+      }
     }
   }
 }
