@@ -5,9 +5,9 @@
 //   build/bench/tessera_bench_lighting --benchmark_repetitions=3
 //       (add --benchmark_report_aggregates_only=true for medians only)
 //
-// Counters: cull_ms (tile bounds + light lists), evals/s (light-pixel
-// evaluations per second, the list length summed over covered pixels),
-// lights/px (their average). BM_LightingKernelDense gives the kernel's
+// Counters: cull_ms (tile bounds + light lists), bounds_ms (the tile depth
+// bounds alone), evals/s (light-pixel evaluations per second, the list
+// length summed over covered pixels), lights/px (their average). BM_LightingKernelDense gives the kernel's
 // efficiency: its flop rate as a fraction of BM_FmaPeak, counting 107 flops
 // per evaluation (see lighting/shade_tile_kernel.inc); BM_LightingDense the
 // same for the whole pass (gather and write-back included).
@@ -87,14 +87,16 @@ void BM_Lighting(benchmark::State& state, CullingMode mode) {
   options.culling = mode;
   RgbaImage image;
   LightingStats stats;
-  double cull_ms = 0.0;
+  double cull_ms = 0.0, bounds_ms = 0.0;
   for (auto _ : state) {
     arena().execute([&] {
       stats = shadeGBuffer(f.gbuffer, f.camera, lights, ShadingSettings{}, options, image);
     });
     cull_ms += stats.bounds_ms + stats.cull_ms;
+    bounds_ms += stats.bounds_ms;
   }
   state.counters["cull_ms"] = benchmark::Counter(cull_ms / double(state.iterations()));
+  state.counters["bounds_ms"] = benchmark::Counter(bounds_ms / double(state.iterations()));
   state.counters["evals/s"] = benchmark::Counter(double(stats.light_pixel_evaluations),
                                                  benchmark::Counter::kIsIterationInvariantRate);
   state.counters["lights/px"] = stats.averageLightsPerPixel();

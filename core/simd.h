@@ -71,6 +71,12 @@ struct Scalar {
   static F loadMasked(const float* p, uint32_t bits) { return bits ? *p : 0.0f; }
   static void storeMasked(float* p, uint32_t bits, F v) { if (bits) *p = v; }
   static void storeMaskedI(uint32_t* p, uint32_t bits, I v) { if (bits) *p = uint32_t(v); }
+  static I loadMaskedI(const uint32_t* p, uint32_t bits) { return bits ? int32_t(*p) : 0; }
+  static I loadI(const uint32_t* p) { return int32_t(*p); }
+  static void storeI(uint32_t* p, I v) { *p = uint32_t(v); }
+  static M eqI(I a, I b) { return a == b; }
+  static I selectI(M m, I t, I f) { return m ? t : f; }
+  static I sllv(I a, I count) { return int32_t(uint32_t(a) << count); }  // count in [0, 31]
 };
 
 #if defined(__AVX2__) && defined(__FMA__)
@@ -126,6 +132,14 @@ struct Avx2 {
   static void storeMaskedI(uint32_t* p, uint32_t bits, I v) {
     _mm256_maskstore_epi32(reinterpret_cast<int*>(p), laneMask(bits), v);
   }
+  static I loadMaskedI(const uint32_t* p, uint32_t bits) {
+    return _mm256_maskload_epi32(reinterpret_cast<const int*>(p), laneMask(bits));
+  }
+  static I loadI(const uint32_t* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p)); }
+  static void storeI(uint32_t* p, I v) { _mm256_store_si256(reinterpret_cast<__m256i*>(p), v); }
+  static M eqI(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpeq_epi32(a, b)); }
+  static I selectI(M m, I t, I f) { return _mm256_blendv_epi8(f, t, _mm256_castps_si256(m)); }
+  static I sllv(I a, I count) { return _mm256_sllv_epi32(a, count); }
 };
 #endif
 
@@ -180,6 +194,14 @@ struct Avx512 {
   static void storeMaskedI(uint32_t* p, uint32_t bits, I v) {
     _mm512_mask_storeu_epi32(p, __mmask16(bits), v);
   }
+  static I loadMaskedI(const uint32_t* p, uint32_t bits) {
+    return _mm512_maskz_loadu_epi32(__mmask16(bits), p);
+  }
+  static I loadI(const uint32_t* p) { return _mm512_load_si512(p); }
+  static void storeI(uint32_t* p, I v) { _mm512_store_si512(p, v); }
+  static M eqI(I a, I b) { return _mm512_cmpeq_epi32_mask(a, b); }
+  static I selectI(M m, I t, I f) { return _mm512_mask_blend_epi32(m, f, t); }
+  static I sllv(I a, I count) { return _mm512_sllv_epi32(a, count); }
 };
 #endif
 

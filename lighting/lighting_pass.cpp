@@ -169,7 +169,11 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
   const LightingTileGrid grid(gb.width, gb.height, std::clamp(options.tile_size, 4, 32));
 
   auto t0 = Clock::now();
-  const std::vector<TileDepthBounds> bounds = computeTileDepthBounds(gb, grid);
+  // Without culling no list reads the bounds; only clusters read slice masks.
+  const std::vector<TileDepthBounds> bounds =
+      options.culling == CullingMode::None
+          ? std::vector<TileDepthBounds>{}
+          : computeTileDepthBounds(gb, grid, options.isa, options.culling == CullingMode::Clusters);
   stats.bounds_ms = msSince(t0);
 
   t0 = Clock::now();

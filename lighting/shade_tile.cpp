@@ -1,7 +1,5 @@
 #include "lighting/shade_tile.h"
 
-#include "core/cpu_features.h"
-
 namespace tessera {
 
 // Each kernel translation unit defines one of these.
@@ -23,42 +21,6 @@ TESSERA_DECLARE_KERNEL(kernel_avx512)
 #undef TESSERA_DECLARE_KERNEL
 
 LightSoAView viewOf(const LightSoA& s) { return LightSoAView{s.packed.data()}; }
-
-std::string_view isaName(KernelIsa isa) {
-  switch (isa) {
-    case KernelIsa::Scalar: return "scalar";
-    case KernelIsa::Avx2: return "avx2";
-    case KernelIsa::Avx512: return "avx512";
-  }
-  return "?";
-}
-
-bool kernelAvailable(KernelIsa isa) {
-  switch (isa) {
-    case KernelIsa::Scalar:
-      return true;
-    case KernelIsa::Avx2:
-#if TESSERA_HAVE_AVX2
-      return cpuHasAvx2Fma();
-#else
-      return false;
-#endif
-    case KernelIsa::Avx512:
-#if TESSERA_HAVE_AVX512
-      return cpuHasAvx512f();
-#else
-      return false;
-#endif
-  }
-  return false;
-}
-
-KernelIsa bestKernelIsa() {
-  static const KernelIsa best = kernelAvailable(KernelIsa::Avx512) ? KernelIsa::Avx512
-                                : kernelAvailable(KernelIsa::Avx2) ? KernelIsa::Avx2
-                                                                   : KernelIsa::Scalar;
-  return best;
-}
 
 void shadeTileKernel(KernelIsa isa, const KernelOptions& options, const TileShadingInput& in,
                      const LightSoA& soa, const uint32_t* lights, size_t light_count,

@@ -12,8 +12,8 @@
 #pragma once
 
 #include <cstdint>
-#include <string_view>
 
+#include "lighting/kernel_isa.h"
 #include "lighting/light_soa.h"
 #include "lighting/shading_settings.h"
 
@@ -56,13 +56,6 @@ struct LightSoAView {
   const float* packed;  // LightSoA::packed
 };
 LightSoAView viewOf(const LightSoA& soa);
-
-enum class KernelIsa { Scalar, Avx2, Avx512 };
-
-std::string_view isaName(KernelIsa isa);
-// The widest kernel this build has and this CPU runs.
-KernelIsa bestKernelIsa();
-bool kernelAvailable(KernelIsa isa);
 
 struct KernelOptions {
   SpecularModel specular = SpecularModel::Phong;

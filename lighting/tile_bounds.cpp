@@ -6,6 +6,24 @@
 #include <tbb/parallel_for.h>
 
 namespace tessera {
+
+// Each kernel translation unit (lighting/tile_bounds_kernel.inc) defines these.
+#define TESSERA_DECLARE_BOUNDS_KERNEL(ns)                                                   \
+  namespace ns {                                                                            \
+  void depthColumns(const float*, const uint32_t*, size_t, int, int, uint32_t, float*,      \
+                    float*);                                                                \
+  void sliceColumns(const float*, const uint32_t*, size_t, int, int, uint32_t, const float*, \
+                    const float*, uint32_t*);                                               \
+  }
+TESSERA_DECLARE_BOUNDS_KERNEL(bounds_scalar)
+#if TESSERA_HAVE_AVX2
+TESSERA_DECLARE_BOUNDS_KERNEL(bounds_avx2)
+#endif
+#if TESSERA_HAVE_AVX512
+TESSERA_DECLARE_BOUNDS_KERNEL(bounds_avx512)
+#endif
+#undef TESSERA_DECLARE_BOUNDS_KERNEL
+
 namespace {
 
 // Slices per unit of depth in a tile's range; 0 for a degenerate range.
@@ -18,13 +36,44 @@ float sliceScale(const TileDepthBounds& b) {
 // multiplication by a positive constant, each rounded monotonically), which
 // is what makes clustered culling conservative: a pixel at z in [lo, hi] has
 // a slice between those of lo and hi. The pixels' masks and the lights'
-// intervals both go through this function with the same scale.
+// intervals both go through this function (the kernels through its vector
+// form) with the same scale.
 int sliceOf(float z_min, float scale, float z) {
   // Clamped as a float: converting NaN or a huge value to int is undefined.
   const float k = (z - z_min) * scale;
   if (!(k > 0.0f)) return 0;
   return k >= float(kDepthSlices - 1) ? kDepthSlices - 1 : int(k);
 }
+
+struct ColumnPasses {
+  void (*depth)(const float*, const uint32_t*, size_t, int, int, uint32_t, float*, float*);
+  void (*slices)(const float*, const uint32_t*, size_t, int, int, uint32_t, const float*,
+                 const float*, uint32_t*);
+};
+
+ColumnPasses columnPasses(KernelIsa isa) {
+  switch (isa) {
+#if TESSERA_HAVE_AVX512
+    case KernelIsa::Avx512: return {bounds_avx512::depthColumns, bounds_avx512::sliceColumns};
+#endif
+#if TESSERA_HAVE_AVX2
+    case KernelIsa::Avx2: return {bounds_avx2::depthColumns, bounds_avx2::sliceColumns};
+#endif
+    default: return {bounds_scalar::depthColumns, bounds_scalar::sliceColumns};
+  }
+}
+
+// A tile whose pixels' depths span [z_min, z_max]: empty when z_min > z_max.
+TileDepthBounds rangeBounds(float z_min, float z_max) {
+  if (z_min > z_max) return TileDepthBounds{};
+  TileDepthBounds b;
+  b.z_min = z_min;
+  b.z_max = z_max;
+  b.slice_scale = sliceScale(b);
+  return b;
+}
+
+constexpr int kWidestVector = 16;  // lanes: the column arrays are padded to it
 
 }  // namespace
 
@@ -38,56 +87,87 @@ uint32_t TileDepthBounds::sliceMask(float lo, float hi) const {
 }
 
 std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
-                                                     const LightingTileGrid& grid) {
+                                                     const LightingTileGrid& grid,
+                                                     KernelIsa isa, bool slice_masks) {
   std::vector<TileDepthBounds> bounds(size_t(grid.count()));
-  // One task per row of tiles, walking its pixel rows from left to right:
-  // each plane is read in runs of a whole image row, which the hardware
-  // prefetchers follow, where tile by tile every 16-pixel row segment was a
-  // separate miss. The second pass finds the strip (about 250 KB) in cache.
+  const ColumnPasses kernel = columnPasses(isa);
+  const int padded = (grid.width + kWidestVector - 1) / kWidestVector * kWidestVector;
+  // One task per strip of one tile row. The kernels walk it row by row
+  // (whole image rows: the hardware prefetchers follow them), keeping one
+  // accumulator per column; the tiles then reduce their columns. The slice
+  // pass finds the strip (about 250 KB at 1080p) still in cache.
   tbb::parallel_for(0, grid.tiles_y, [&](int ty) {
-    const int y0 = ty * grid.tile, y1 = std::min(grid.height, y0 + grid.tile);
+    const int y0 = ty * grid.tile, rows = std::min(grid.height, y0 + grid.tile) - y0;
+    const float* const depth = gb.view_depth.data() + gb.index(0, y0);
+    const uint32_t* const vis = gb.visibility.data() + gb.index(0, y0);
+    const size_t stride = size_t(gb.width);
     TileDepthBounds* const row = bounds.data() + size_t(ty) * size_t(grid.tiles_x);
+
+    Plane<float> lo(size_t(padded), kInfinity), hi(size_t(padded), -kInfinity);
+    kernel.depth(depth, vis, stride, grid.width, rows, kNoPrimitive, lo.data(), hi.data());
     for (int tx = 0; tx < grid.tiles_x; ++tx) {
-      row[tx].z_min = kInfinity;
-      row[tx].z_max = -kInfinity;
-    }
-    for (int y = y0; y < y1; ++y) {
-      const float* const z = gb.view_depth.data() + gb.index(0, y);
-      const uint32_t* const vis = gb.visibility.data() + gb.index(0, y);
-      for (int tx = 0; tx < grid.tiles_x; ++tx) {
-        const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
-        float lo = row[tx].z_min, hi = row[tx].z_max;
-        for (int x = x0; x < x1; ++x) {  // branch-free: coverage is a select
-          const bool covered = isCovered(vis[x]);
-          lo = std::min(lo, covered ? z[x] : kInfinity);
-          hi = std::max(hi, covered ? z[x] : -kInfinity);
-        }
-        row[tx].z_min = lo;
-        row[tx].z_max = hi;
+      const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
+      float z_min = kInfinity, z_max = -kInfinity;
+      for (int x = x0; x < x1; ++x) {
+        z_min = std::min(z_min, lo[size_t(x)]);
+        z_max = std::max(z_max, hi[size_t(x)]);
       }
+      row[tx] = rangeBounds(z_min, z_max);
+      if (!slice_masks && !row[tx].empty()) row[tx].slice_mask = ~0u;
     }
+    if (!slice_masks) return;
+
+    // Each column gets its tile's z_min and scale (0 and 0 for an empty
+    // tile, whose pixels are all uncovered and set no bit).
+    Plane<float> col_min, col_scale;
+    col_min.resizeUninitialized(size_t(padded));
+    col_scale.resizeUninitialized(size_t(padded));
+    Plane<uint32_t> mask(size_t(padded), 0u);
     for (int tx = 0; tx < grid.tiles_x; ++tx) {
-      if (row[tx].z_min > row[tx].z_max) {
-        row[tx] = TileDepthBounds{};  // empty
-      } else {
-        row[tx].slice_scale = sliceScale(row[tx]);
-      }
+      const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
+      std::fill(col_min.data() + x0, col_min.data() + x1, row[tx].z_min);
+      std::fill(col_scale.data() + x0, col_scale.data() + x1, row[tx].slice_scale);
     }
-    for (int y = y0; y < y1; ++y) {
-      const float* const z = gb.view_depth.data() + gb.index(0, y);
-      const uint32_t* const vis = gb.visibility.data() + gb.index(0, y);
-      for (int tx = 0; tx < grid.tiles_x; ++tx) {
-        TileDepthBounds& b = row[tx];
-        if (b.empty()) continue;
-        const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
-        uint32_t mask = b.slice_mask;
-        for (int x = x0; x < x1; ++x) {
-          if (isCovered(vis[x])) mask |= 1u << sliceOf(b.z_min, b.slice_scale, z[x]);
-        }
-        b.slice_mask = mask;
-      }
+    kernel.slices(depth, vis, stride, grid.width, rows, kNoPrimitive, col_min.data(),
+                  col_scale.data(), mask.data());
+    for (int tx = 0; tx < grid.tiles_x; ++tx) {
+      const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
+      uint32_t m = 0;
+      for (int x = x0; x < x1; ++x) m |= mask[size_t(x)];
+      row[tx].slice_mask = m;
     }
   });
+  return bounds;
+}
+
+std::vector<TileDepthBounds> computeTileDepthBoundsReference(const GBuffer& gb,
+                                                              const LightingTileGrid& grid) {
+  std::vector<TileDepthBounds> bounds(size_t(grid.count()));
+  for (int ty = 0; ty < grid.tiles_y; ++ty) {
+    for (int tx = 0; tx < grid.tiles_x; ++tx) {
+      const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
+      const int y0 = ty * grid.tile, y1 = std::min(grid.height, y0 + grid.tile);
+      float z_min = kInfinity, z_max = -kInfinity;
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          const size_t p = gb.index(x, y);
+          if (!isCovered(gb.visibility[p])) continue;
+          z_min = std::min(z_min, gb.view_depth[p]);
+          z_max = std::max(z_max, gb.view_depth[p]);
+        }
+      }
+      TileDepthBounds& b = bounds[size_t(ty) * size_t(grid.tiles_x) + size_t(tx)];
+      b = rangeBounds(z_min, z_max);
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+          const size_t p = gb.index(x, y);
+          if (isCovered(gb.visibility[p])) {
+            b.slice_mask |= 1u << sliceOf(b.z_min, b.slice_scale, gb.view_depth[p]);
+          }
+        }
+      }
+    }
+  }
   return bounds;
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gbuffer/gbuffer.h"
+#include "lighting/kernel_isa.h"
 
 namespace tessera {
 
@@ -31,8 +32,18 @@ struct TileDepthBounds {
   uint32_t sliceMask(float lo, float hi) const;
 };
 
-// In parallel over tiles.
+// In parallel over strips of tile rows, the per-pixel work in the SIMD
+// kernels of `isa` (lighting/tile_bounds_kernel.inc). Without slice masks
+// (only clustered culling reads them) every non-empty tile's slice_mask is
+// ~0u: any slice may hold a surface, which is conservative.
 std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gbuffer,
-                                                     const LightingTileGrid& grid);
+                                                     const LightingTileGrid& grid,
+                                                     KernelIsa isa = bestKernelIsa(),
+                                                     bool slice_masks = true);
+
+// The reference the kernels must equal bit for bit: tile by tile, pixel by
+// pixel, scalar. For tests.
+std::vector<TileDepthBounds> computeTileDepthBoundsReference(const GBuffer& gbuffer,
+                                                              const LightingTileGrid& grid);
 
 }  // namespace tessera

@@ -19,6 +19,7 @@ add_executable(tessera_tests
   test_shade_tile.cpp
   test_shading_variants.cpp
   test_textures.cpp
+  test_tile_bounds.cpp
 )
 target_link_libraries(tessera_tests PRIVATE tessera::tessera GTest::gtest GTest::gtest_main
                       OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json tessera_warnings)
