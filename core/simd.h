@@ -77,6 +77,15 @@ struct Scalar {
   static M eqI(I a, I b) { return a == b; }
   static I selectI(M m, I t, I f) { return m ? t : f; }
   static I sllv(I a, I count) { return int32_t(uint32_t(a) << count); }  // count in [0, 31]
+  static I srlv(I a, I count) { return int32_t(uint32_t(a) >> count); }  // count in [0, 31]
+  static M orM(M a, M b) { return a || b; }
+  static M nonZeroI(I a) { return a != 0; }
+  // Stores the lanes whose bit is set, packed, at p; returns how many. May
+  // write up to kWidth values: p needs room for them.
+  static int compressStoreI(uint32_t* p, uint32_t bits, I v) {
+    *p = uint32_t(v);  // unconditionally: p has room, and the count says what is kept
+    return int(bits & 1u);
+  }
 };
 
 #if defined(__AVX2__) && defined(__FMA__)
@@ -140,6 +149,19 @@ struct Avx2 {
   static M eqI(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpeq_epi32(a, b)); }
   static I selectI(M m, I t, I f) { return _mm256_blendv_epi8(f, t, _mm256_castps_si256(m)); }
   static I sllv(I a, I count) { return _mm256_sllv_epi32(a, count); }
+  static I srlv(I a, I count) { return _mm256_srlv_epi32(a, count); }
+  static M orM(M a, M b) { return _mm256_or_ps(a, b); }
+  static M nonZeroI(I a) {
+    return _mm256_castsi256_ps(_mm256_xor_si256(_mm256_cmpeq_epi32(a, _mm256_setzero_si256()),
+                                                _mm256_set1_epi32(-1)));
+  }
+  static int compressStoreI(uint32_t* p, uint32_t bits, I v) {  // AVX2 has no compress
+    alignas(32) uint32_t lanes[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), v);
+    int n = 0;
+    for (; bits; bits &= bits - 1) p[n++] = lanes[__builtin_ctz(bits)];
+    return n;
+  }
 };
 #endif
 
@@ -202,7 +224,23 @@ struct Avx512 {
   static M eqI(I a, I b) { return _mm512_cmpeq_epi32_mask(a, b); }
   static I selectI(M m, I t, I f) { return _mm512_mask_blend_epi32(m, f, t); }
   static I sllv(I a, I count) { return _mm512_sllv_epi32(a, count); }
+  static I srlv(I a, I count) { return _mm512_srlv_epi32(a, count); }
+  static M orM(M a, M b) { return M(a | b); }
+  static M nonZeroI(I a) { return _mm512_test_epi32_mask(a, a); }
+  static int compressStoreI(uint32_t* p, uint32_t bits, I v) {
+    // Compressed in a register, stored whole: the memory form of vpcompressd
+    // is microcoded and slow on AMD's cores.
+    _mm512_storeu_si512(p, _mm512_maskz_compress_epi32(__mmask16(bits), v));
+    return __builtin_popcount(bits);
+  }
 };
 #endif
+
+// Bits of the first min(n, kWidth) lanes: a row segment that ends n pixels
+// (or tiles) on.
+template <class V>
+inline uint32_t leadingLanes(int n) {
+  return n >= V::kWidth ? (V::kWidth == 32 ? ~0u : (1u << V::kWidth) - 1u) : (1u << n) - 1u;
+}
 
 }  // namespace tessera::simd

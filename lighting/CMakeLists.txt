@@ -1,5 +1,6 @@
 target_sources(tessera PRIVATE
   cull.cpp
+  cull_kernels_scalar.cpp
   flat_pass.cpp
   gouraud.cpp
   kernel_isa.cpp
@@ -11,21 +12,21 @@ target_sources(tessera PRIVATE
   shade_tile_scalar.cpp
   shading_settings.cpp
   tile_bounds.cpp
-  tile_bounds_scalar.cpp
   toon_outline.cpp
   vectors.cpp
 )
 
 # SIMD lighting kernels: one source each (shade_tile_kernel.inc,
-# tile_bounds_kernel.inc) compiled per instruction set, flags on those files
-# only, chosen at run time by CPU detection. TESSERA_SIMD=OFF builds only the portable scalar kernel.
+# tile_bounds_kernel.inc, light_bins_kernel.inc) compiled per instruction
+# set, flags on those files only, chosen at run time by CPU detection.
+# TESSERA_SIMD=OFF builds only the portable scalar kernel.
 if(TESSERA_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   target_sources(tessera PRIVATE shade_tile_avx2.cpp shade_tile_avx512.cpp
-                                 tile_bounds_avx2.cpp tile_bounds_avx512.cpp)
-  set_source_files_properties(shade_tile_avx2.cpp tile_bounds_avx2.cpp TARGET_DIRECTORY tessera
+                                 cull_kernels_avx2.cpp cull_kernels_avx512.cpp)
+  set_source_files_properties(shade_tile_avx2.cpp cull_kernels_avx2.cpp TARGET_DIRECTORY tessera
                               PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-  set_source_files_properties(shade_tile_avx512.cpp tile_bounds_avx512.cpp TARGET_DIRECTORY tessera
+  set_source_files_properties(shade_tile_avx512.cpp cull_kernels_avx512.cpp TARGET_DIRECTORY tessera
                               PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-Wno-maybe-uninitialized")
-  set_source_files_properties(shade_tile.cpp kernel_isa.cpp tile_bounds.cpp TARGET_DIRECTORY tessera
-                              PROPERTIES COMPILE_DEFINITIONS "TESSERA_HAVE_AVX2=1;TESSERA_HAVE_AVX512=1")
+  set_source_files_properties(cull.cpp kernel_isa.cpp shade_tile.cpp tile_bounds.cpp
+                              TARGET_DIRECTORY tessera PROPERTIES COMPILE_DEFINITIONS "TESSERA_HAVE_AVX2=1;TESSERA_HAVE_AVX512=1")
 endif()

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
+#include <utility>
 
 #include <tbb/parallel_for.h>
 
 #include "gbuffer/tile_divider.h"
+#include "lighting/cull_kernels.h"
 
 namespace tessera {
 namespace {
@@ -71,10 +74,60 @@ bool screenRect(const FrameCamera& cam, const Vec3& centre_view, double r, Pixel
   return rect.x1 >= 0.0 && rect.y1 >= 0.0 && rect.x0 <= w - 1.0 && rect.y0 <= h - 1.0;
 }
 
-struct ChunkLists {
-  std::vector<uint32_t> offsets;  // tiles + 1
-  std::vector<uint32_t> lights;
+// One chunk of lights binned: its (tile, light) pairs in light order, as
+// two arrays, and per tile how many (then, after the prefix sums, where the
+// chunk's first light of that tile goes in the final list).
+struct ChunkBins {
+  std::unique_ptr<uint32_t[]> tiles, lights;  // uninitialised past size
+  size_t size = 0, capacity = 0;
+  std::vector<uint32_t> per_tile;
+
+  // Room for `extra` more pairs, growing geometrically.
+  void reserve(size_t extra) {
+    if (size + extra <= capacity) return;
+    capacity = std::max(2 * capacity, size + extra);
+    for (std::unique_ptr<uint32_t[]>* a : {&tiles, &lights}) {
+      std::unique_ptr<uint32_t[]> grown(new uint32_t[capacity]);
+      std::copy(a->get(), a->get() + size, grown.get());
+      *a = std::move(grown);
+    }
+  }
 };
+
+// The bounds as arrays, for the kernels' row loads.
+struct TileBoundsArrays {
+  std::vector<float> z_min, z_max, slice_scale;
+  std::vector<uint32_t> slice_mask;
+  explicit TileBoundsArrays(const std::vector<TileDepthBounds>& bounds)
+      : z_min(bounds.size()), z_max(bounds.size()), slice_scale(bounds.size()),
+        slice_mask(bounds.size()) {
+    for (size_t t = 0; t < bounds.size(); ++t) {
+      z_min[t] = bounds[t].z_min;
+      z_max[t] = bounds[t].z_max;
+      slice_scale[t] = bounds[t].slice_scale;
+      slice_mask[t] = bounds[t].slice_mask;
+    }
+  }
+  TileBoundsView view(int tiles_x) const {
+    return TileBoundsView{z_min.data(), z_max.data(), slice_scale.data(), slice_mask.data(),
+                          tiles_x};
+  }
+};
+
+using BinLightFn = size_t (*)(const TileBoundsView&, const LightRect&, uint32_t, uint32_t*,
+                              uint32_t*, uint32_t*);
+
+BinLightFn binLightKernel(KernelIsa isa, bool clusters) {
+  switch (isa) {
+#if TESSERA_HAVE_AVX512
+    case KernelIsa::Avx512: return clusters ? cull_avx512::binLightClusters : cull_avx512::binLight;
+#endif
+#if TESSERA_HAVE_AVX2
+    case KernelIsa::Avx2: return clusters ? cull_avx2::binLightClusters : cull_avx2::binLight;
+#endif
+    default: return clusters ? cull_scalar::binLightClusters : cull_scalar::binLight;
+  }
+}
 
 }  // namespace
 
@@ -114,9 +167,37 @@ LightBound lightBound(const PreparedLight& l) {
   return cone.radius < point.radius ? cone : point;
 }
 
+namespace {
+std::optional<LightRect> tileRectOf(const PreparedLight& light, const FrameCamera& camera,
+                                    const LightingTileGrid& grid,
+                                    const raster::TileDivider& tile_of) {
+  const LightBound b = lightBound(light);
+  LightRect rect{0, 0, grid.tiles_x - 1, grid.tiles_y - 1, -kInfinity, kInfinity};
+  if (!std::isfinite(b.radius)) return rect;  // distant: everywhere
+  const Vec3 cv = Vec3(camera.world_to_view * Vec4(b.centre, 1.0f));
+  PixelRect r;
+  if (!screenRect(camera, cv, double(b.radius), r)) return std::nullopt;
+  // screenRect guarantees overlap with the image; clamp before converting.
+  rect.tx0 = int(tile_of(int32_t(std::max(r.x0, 0.0))));
+  rect.ty0 = int(tile_of(int32_t(std::max(r.y0, 0.0))));
+  rect.tx1 = int(tile_of(int32_t(std::min(r.x1, grid.width - 1.0))));
+  rect.ty1 = int(tile_of(int32_t(std::min(r.y1, grid.height - 1.0))));
+  const float depth = -cv.z;  // view depth along the camera's forward axis
+  rect.lo = depth - b.radius;
+  rect.hi = depth + b.radius;
+  return rect;
+}
+}  // namespace
+
+std::optional<LightRect> lightTileRect(const PreparedLight& light, const FrameCamera& camera,
+                                       const LightingTileGrid& grid) {
+  return tileRectOf(light, camera, grid, raster::TileDivider(grid.tile));
+}
+
 TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camera,
                                    const LightingTileGrid& grid,
-                                   const std::vector<TileDepthBounds>& bounds, CullingMode mode) {
+                                   const std::vector<TileDepthBounds>& bounds, CullingMode mode,
+                                   KernelIsa isa) {
   TileLightLists out;
   const size_t n = set.lights.size();
   if (mode == CullingMode::None) {
@@ -127,67 +208,44 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
   const size_t tiles = size_t(grid.count());
   const size_t per_chunk = lightsPerChunk(n);
   const size_t chunk_count = (n + per_chunk - 1) / per_chunk;
-  std::vector<ChunkLists> chunks(chunk_count);
+  std::vector<ChunkBins> chunks(chunk_count);
   const raster::TileDivider tile_of(grid.tile);
+  const TileBoundsArrays arrays(bounds);
+  const TileBoundsView view = arrays.view(grid.tiles_x);
+  const BinLightFn bin = binLightKernel(isa, mode == CullingMode::Clusters);
 
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
-    struct Pair {
-      uint32_t tile, light;
-    };
-    std::vector<Pair> pairs;
+    ChunkBins& bins = chunks[c];
+    bins.per_tile.assign(tiles, 0);
     const size_t first = c * per_chunk, last = std::min(n, first + per_chunk);
-    pairs.reserve(8 * (last - first));  // lights touch a few tiles each; grows past that
+    bins.reserve(8 * (last - first));  // lights touch a few tiles each; grows past that
     for (size_t i = first; i < last; ++i) {
-      const LightBound b = lightBound(set.lights[i]);
-      int tx0 = 0, ty0 = 0, tx1 = grid.tiles_x - 1, ty1 = grid.tiles_y - 1;
-      float lo = -kInfinity, hi = kInfinity;
-      if (std::isfinite(b.radius)) {
-        const Vec3 cv = Vec3(camera.world_to_view * Vec4(b.centre, 1.0f));
-        PixelRect r;
-        if (!screenRect(camera, cv, double(b.radius), r)) continue;
-        // screenRect guarantees overlap with the image; clamp before converting.
-        tx0 = int(tile_of(int32_t(std::max(r.x0, 0.0))));
-        ty0 = int(tile_of(int32_t(std::max(r.y0, 0.0))));
-        tx1 = int(tile_of(int32_t(std::min(r.x1, grid.width - 1.0))));
-        ty1 = int(tile_of(int32_t(std::min(r.y1, grid.height - 1.0))));
-        const float depth = -cv.z;  // view depth along the camera's forward axis
-        lo = depth - b.radius;
-        hi = depth + b.radius;
-      }
-      for (int ty = ty0; ty <= ty1; ++ty) {
-        for (int tx = tx0; tx <= tx1; ++tx) {
-          const size_t t = size_t(ty) * size_t(grid.tiles_x) + size_t(tx);
-          const TileDepthBounds& tb = bounds[t];
-          if (tb.empty() || hi < tb.z_min || lo > tb.z_max) continue;
-          if (mode == CullingMode::Clusters && !(tb.sliceMask(lo, hi) & tb.slice_mask)) continue;
-          pairs.push_back(Pair{uint32_t(t), uint32_t(i)});
-        }
-      }
+      const std::optional<LightRect> rect = tileRectOf(set.lights[i], camera, grid, tile_of);
+      if (!rect) continue;
+      bins.reserve(size_t(rect->tx1 - rect->tx0 + 1) * size_t(rect->ty1 - rect->ty0 + 1) +
+                   kBinSlack);
+      bins.size += bin(view, *rect, uint32_t(i), bins.tiles.get() + bins.size,
+                       bins.lights.get() + bins.size, bins.per_tile.data());
     }
-    // Counting sort by tile; stable, so each tile's lights stay ascending.
-    ChunkLists& cl = chunks[c];
-    cl.offsets.assign(tiles + 1, 0);
-    for (const Pair& p : pairs) ++cl.offsets[p.tile + 1];
-    for (size_t t = 0; t < tiles; ++t) cl.offsets[t + 1] += cl.offsets[t];
-    cl.lights.resize(pairs.size());
-    std::vector<uint32_t> cursor(cl.offsets.begin(), cl.offsets.end() - 1);
-    for (const Pair& p : pairs) cl.lights[cursor[p.tile]++] = p.light;
   });
 
-  // Merge the chunks tile by tile, in chunk order.
-  out.offsets.assign(tiles + 1, 0);
-  tbb::parallel_for(size_t(0), tiles, [&](size_t t) {
-    uint32_t count = 0;
-    for (const ChunkLists& cl : chunks) count += cl.offsets[t + 1] - cl.offsets[t];
-    out.offsets[t + 1] = count;
-  });
-  for (size_t t = 0; t < tiles; ++t) out.offsets[t + 1] += out.offsets[t];
+  // Each tile's list is its lights from chunk 0, then chunk 1, ...: every
+  // chunk's count per tile becomes the slot its first light goes to. One
+  // serial pass (tiles x chunks additions, ~0.1 ms at most): two parallel
+  // ones cost more in waking the other thread than they saved.
+  out.offsets.resize(tiles + 1);
+  uint32_t slot = 0;
+  for (size_t t = 0; t < tiles; ++t) {
+    out.offsets[t] = slot;
+    for (ChunkBins& bins : chunks) slot += std::exchange(bins.per_tile[t], slot);
+  }
+  out.offsets[tiles] = slot;
   out.lights.resize(out.offsets[tiles]);
-  tbb::parallel_for(size_t(0), tiles, [&](size_t t) {
-    uint32_t* dst = out.lights.data() + out.offsets[t];
-    for (const ChunkLists& cl : chunks) {
-      dst = std::copy(cl.lights.begin() + cl.offsets[t], cl.lights.begin() + cl.offsets[t + 1], dst);
-    }
+  // Each chunk scatters its pairs, in light order: the lists stay ascending.
+  tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
+    ChunkBins& bins = chunks[c];
+    uint32_t* const next = bins.per_tile.data();
+    for (size_t k = 0; k < bins.size; ++k) out.lights[next[bins.tiles[k]]++] = bins.lights[k];
   });
   return out;
 }

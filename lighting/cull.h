@@ -21,6 +21,8 @@
 #include <vector>
 
 #include "core/frame_camera.h"
+#include "lighting/cull_kernels.h"
+#include "lighting/kernel_isa.h"
 #include "lighting/light_terms.h"
 #include "lighting/tile_bounds.h"
 
@@ -52,8 +54,19 @@ struct LightBound {
 };
 LightBound lightBound(const PreparedLight& light);
 
+// The tiles a light's bound can project to and its view-depth interval;
+// nullopt when it cannot be seen. Distant lights: every tile, any depth.
+std::optional<LightRect> lightTileRect(const PreparedLight& light, const FrameCamera& camera,
+                                       const LightingTileGrid& grid);
+
+// A light is in tile t's list when t is in its rect and t's bounds pass
+// its interval: !empty, not hi < z_min, not lo > z_max, and for clusters
+// sliceMask(lo, hi) & slice_mask != 0.
+// The per-tile tests run in the SIMD kernels of `isa`
+// (lighting/light_bins_kernel.inc); every ISA gives the same lists.
 TileLightLists buildTileLightLists(const LightSet& lights, const FrameCamera& camera,
                                    const LightingTileGrid& grid,
-                                   const std::vector<TileDepthBounds>& bounds, CullingMode mode);
+                                   const std::vector<TileDepthBounds>& bounds, CullingMode mode,
+                                   KernelIsa isa = bestKernelIsa());
 
 }  // namespace tessera

@@ -5,24 +5,9 @@
 
 #include <tbb/parallel_for.h>
 
-namespace tessera {
+#include "lighting/cull_kernels.h"
 
-// Each kernel translation unit (lighting/tile_bounds_kernel.inc) defines these.
-#define TESSERA_DECLARE_BOUNDS_KERNEL(ns)                                                   \
-  namespace ns {                                                                            \
-  void depthColumns(const float*, const uint32_t*, size_t, int, int, uint32_t, float*,      \
-                    float*);                                                                \
-  void sliceColumns(const float*, const uint32_t*, size_t, int, int, uint32_t, const float*, \
-                    const float*, uint32_t*);                                               \
-  }
-TESSERA_DECLARE_BOUNDS_KERNEL(bounds_scalar)
-#if TESSERA_HAVE_AVX2
-TESSERA_DECLARE_BOUNDS_KERNEL(bounds_avx2)
-#endif
-#if TESSERA_HAVE_AVX512
-TESSERA_DECLARE_BOUNDS_KERNEL(bounds_avx512)
-#endif
-#undef TESSERA_DECLARE_BOUNDS_KERNEL
+namespace tessera {
 
 namespace {
 
@@ -30,19 +15,6 @@ namespace {
 float sliceScale(const TileDepthBounds& b) {
   const float range = b.z_max - b.z_min;
   return range > 0.0f ? float(kDepthSlices) / range : 0.0f;
-}
-
-// Slice of depth z, clamped to [0, 31]. Monotonic in z (a subtraction and a
-// multiplication by a positive constant, each rounded monotonically), which
-// is what makes clustered culling conservative: a pixel at z in [lo, hi] has
-// a slice between those of lo and hi. The pixels' masks and the lights'
-// intervals both go through this function (the kernels through its vector
-// form) with the same scale.
-int sliceOf(float z_min, float scale, float z) {
-  // Clamped as a float: converting NaN or a huge value to int is undefined.
-  const float k = (z - z_min) * scale;
-  if (!(k > 0.0f)) return 0;
-  return k >= float(kDepthSlices - 1) ? kDepthSlices - 1 : int(k);
 }
 
 struct ColumnPasses {
@@ -54,12 +26,12 @@ struct ColumnPasses {
 ColumnPasses columnPasses(KernelIsa isa) {
   switch (isa) {
 #if TESSERA_HAVE_AVX512
-    case KernelIsa::Avx512: return {bounds_avx512::depthColumns, bounds_avx512::sliceColumns};
+    case KernelIsa::Avx512: return {cull_avx512::depthColumns, cull_avx512::sliceColumns};
 #endif
 #if TESSERA_HAVE_AVX2
-    case KernelIsa::Avx2: return {bounds_avx2::depthColumns, bounds_avx2::sliceColumns};
+    case KernelIsa::Avx2: return {cull_avx2::depthColumns, cull_avx2::sliceColumns};
 #endif
-    default: return {bounds_scalar::depthColumns, bounds_scalar::sliceColumns};
+    default: return {cull_scalar::depthColumns, cull_scalar::sliceColumns};
   }
 }
 
@@ -76,15 +48,6 @@ TileDepthBounds rangeBounds(float z_min, float z_max) {
 constexpr int kWidestVector = 16;  // lanes: the column arrays are padded to it
 
 }  // namespace
-
-uint32_t TileDepthBounds::sliceMask(float lo, float hi) const {
-  if (empty() || hi < z_min || lo > z_max) return 0;
-  if (!(z_max > z_min)) return ~0u;
-  const int a = sliceOf(z_min, slice_scale, std::max(lo, z_min));
-  const int b = sliceOf(z_min, slice_scale, std::min(hi, z_max));
-  const uint32_t upto_b = b == 31 ? ~0u : ((1u << (b + 1)) - 1u);
-  return upto_b & ~((1u << a) - 1u);
-}
 
 std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
                                                      const LightingTileGrid& grid,
@@ -162,7 +125,7 @@ std::vector<TileDepthBounds> computeTileDepthBoundsReference(const GBuffer& gb,
         for (int x = x0; x < x1; ++x) {
           const size_t p = gb.index(x, y);
           if (isCovered(gb.visibility[p])) {
-            b.slice_mask |= 1u << sliceOf(b.z_min, b.slice_scale, gb.view_depth[p]);
+            b.slice_mask |= 1u << TileDepthBounds::sliceOf(b.z_min, b.slice_scale, gb.view_depth[p]);
           }
         }
       }

@@ -29,7 +29,33 @@ struct TileDepthBounds {
   float slice_scale = 0.0f;           // 1 / w = 32 / (z_max - z_min); 0 for a degenerate range
   bool empty() const { return z_min > z_max; }
   // The slices a depth interval [lo, hi] touches (all 32 for a degenerate range).
-  uint32_t sliceMask(float lo, float hi) const;
+  uint32_t sliceMask(float lo, float hi) const {
+    return empty() || hi < z_min || lo > z_max ? 0u : sliceMaskMeeting(lo, hi);
+  }
+  // sliceMask of an interval that meets [z_min, z_max] of a non-empty tile,
+  // without branches (for the culling loop; any other interval gives some
+  // mask, never undefined behaviour).
+  uint32_t sliceMaskMeeting(float lo, float hi) const {
+    if (!(z_max > z_min)) return ~0u;  // a select, not a branch, in practice
+    const int a = sliceOf(z_min, slice_scale, lo > z_min ? lo : z_min);
+    const int b = sliceOf(z_min, slice_scale, hi < z_max ? hi : z_max);
+    return (~0u >> (kDepthSlices - 1 - b)) & (~0u << a);  // bits a..b
+  }
+
+  // Slice of depth z in a range starting at z_min, clamped to [0, 31].
+  // Monotonic in z (a subtraction and a multiplication by a positive
+  // constant, each rounded monotonically), which is what makes clustered
+  // culling conservative: a pixel at z in [lo, hi] has a slice between those
+  // of lo and hi. The pixels' masks and the lights' intervals both go
+  // through this function (the kernels through its vector form) with the
+  // same scale.
+  static int sliceOf(float z_min, float scale, float z) {
+    const float k = (z - z_min) * scale;
+    // Clamped as a float (NaN to 0): converting NaN or a huge value to int
+    // is undefined.
+    const float clamped = k > 0.0f ? k : 0.0f;
+    return int(clamped < float(kDepthSlices - 1) ? clamped : float(kDepthSlices - 1));
+  }
 };
 
 // In parallel over strips of tile rows, the per-pixel work in the SIMD

@@ -1,5 +1,5 @@
 // The tile depth bounds' per-pixel work, once for every instruction set:
-// each of tile_bounds_{scalar,avx2,avx512}.cpp defines TESSERA_KERNEL_NS and
+// each of cull_kernels_{scalar,avx2,avx512}.cpp defines TESSERA_KERNEL_NS and
 // V, then includes this file. See lighting/tile_bounds.h.
 //
 // The work runs down the columns of one strip of tile rows: every pixel of
@@ -12,11 +12,7 @@
 namespace tessera::TESSERA_KERNEL_NS {
 
 namespace {
-// Lane bits of the row segment [x, width): all lanes but at the row's end.
-inline uint32_t segmentBits(int x, int width) {
-  const int n = width - x;
-  return n >= V::kWidth ? (V::kWidth == 32 ? ~0u : (1u << V::kWidth) - 1u) : (1u << n) - 1u;
-}
+#include "lighting/slice_of_simd.h"
 }  // namespace
 
 void depthColumns(const float* depth, const uint32_t* visibility, size_t stride, int width,
@@ -29,7 +25,7 @@ void depthColumns(const float* depth, const uint32_t* visibility, size_t stride,
     const float* const z = depth + size_t(y) * stride;
     const uint32_t* const vis = visibility + size_t(y) * stride;
     for (int x = 0; x < width; x += V::kWidth) {
-      const uint32_t bits = segmentBits(x, width);
+      const uint32_t bits = simd::leadingLanes<V>(width - x);
       const F zv = V::loadMasked(z + x, bits);
       const auto empty = V::eqI(V::loadMaskedI(vis + x, bits), none);
       // min(value, acc) keeps acc when value is NaN, as std::min(acc, value).
@@ -44,18 +40,15 @@ void sliceColumns(const float* depth, const uint32_t* visibility, size_t stride,
                   uint32_t* mask) {
   using F = typename V::F;
   using I = typename V::I;
-  const F zero = V::set1(0.0f), last = V::set1(float(kDepthSlices - 1));
   const I none = V::set1I(int32_t(no_primitive)), one = V::set1I(1), no_bits = V::set1I(0);
   for (int y = 0; y < rows; ++y) {
     const float* const z = depth + size_t(y) * stride;
     const uint32_t* const vis = visibility + size_t(y) * stride;
     for (int x = 0; x < width; x += V::kWidth) {
-      const uint32_t bits = segmentBits(x, width);
+      const uint32_t bits = simd::leadingLanes<V>(width - x);
       const F zv = V::loadMasked(z + x, bits);
       const auto empty = V::eqI(V::loadMaskedI(vis + x, bits), none);
-      // sliceOf: k = (z - z_min) scale; 0 unless k > 0, at most 31, truncated.
-      const F k = (zv - V::load(z_min + x)) * V::load(scale + x);
-      const I slice = V::toInt(V::select(V::gt(k, zero), V::min(k, last), zero));
+      const I slice = sliceOfV<V>(V::load(z_min + x), V::load(scale + x), zv);
       const I bit = V::selectI(empty, no_bits, V::sllv(one, slice));
       V::storeI(mask + x, V::orI(V::loadI(mask + x), bit));
     }

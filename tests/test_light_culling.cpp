@@ -1,7 +1,9 @@
 // Per-tile light culling is conservative and deterministic: the image with
 // light lists equals the image without them, and the lists do not depend on
 // the thread count.
+#include <optional>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
@@ -110,6 +112,57 @@ TEST(LightCulling, LightListsAreIdenticalForAnyThreadCount) {
   for (int t = 0; t < grid.count(); ++t) {
     const uint32_t* ids = results[0].begin(t);
     for (size_t k = 1; k < results[0].count(t); ++k) ASSERT_LT(ids[k - 1], ids[k]);
+  }
+}
+
+// The lists by their definition (cull.h), one light and one tile at a time
+// through TileDepthBounds' own tests.
+TileLightLists referenceLists(const LightSet& lights, const FrameCamera& camera,
+                              const LightingTileGrid& grid,
+                              const std::vector<TileDepthBounds>& bounds, CullingMode mode) {
+  std::vector<std::vector<uint32_t>> per_tile(size_t(grid.count()));
+  for (size_t i = 0; i < lights.lights.size(); ++i) {
+    const std::optional<LightRect> r = lightTileRect(lights.lights[i], camera, grid);
+    if (!r) continue;
+    for (int ty = r->ty0; ty <= r->ty1; ++ty) {
+      for (int tx = r->tx0; tx <= r->tx1; ++tx) {
+        const size_t t = size_t(ty * grid.tiles_x + tx);
+        const TileDepthBounds& b = bounds[t];
+        if (b.empty() || r->hi < b.z_min || r->lo > b.z_max) continue;
+        if (mode == CullingMode::Clusters && !(b.sliceMask(r->lo, r->hi) & b.slice_mask)) continue;
+        per_tile[t].push_back(uint32_t(i));
+      }
+    }
+  }
+  TileLightLists out;
+  out.offsets.push_back(0);
+  for (const auto& list : per_tile) {
+    out.lights.insert(out.lights.end(), list.begin(), list.end());
+    out.offsets.push_back(uint32_t(out.lights.size()));
+  }
+  return out;
+}
+
+// The per-tile tests run in SIMD kernels: every instruction set gives the
+// reference's lists, for tiles narrower and wider than a vector.
+TEST(LightCulling, LightListsAreTheReferencesForEveryInstructionSet) {
+  const testing::LitScene ls = testing::rasterize(testing::randomLitScene(23, 5000), 320, 180);
+  const LightSet lights = prepareLights(ls.scene.lights, ls.scene.ambient, AmbientMode::Seed);
+  for (int tile : {4, 16, 32}) {
+    const LightingTileGrid grid(320, 180, tile);
+    const auto bounds = computeTileDepthBounds(ls.gbuffer, grid);
+    for (CullingMode mode : {CullingMode::Tiles, CullingMode::Clusters}) {
+      const TileLightLists want = referenceLists(lights, ls.camera, grid, bounds, mode);
+      ASSERT_GT(want.lights.size(), size_t(grid.count()));  // the scene lights tiles
+      for (KernelIsa isa : {KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512}) {
+        if (!kernelAvailable(isa)) continue;
+        SCOPED_TRACE(::testing::Message() << isaName(isa) << " " << cullingName(mode) << " tile "
+                                        << tile);
+        const TileLightLists got = buildTileLightLists(lights, ls.camera, grid, bounds, mode, isa);
+        EXPECT_EQ(got.offsets, want.offsets);
+        EXPECT_EQ(got.lights, want.lights);
+      }
+    }
   }
 }
 

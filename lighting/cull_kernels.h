@@ -1,0 +1,70 @@
+// The per-pixel and per-tile loops of light culling, compiled once per
+// instruction set (lighting/cull_kernels_{scalar,avx2,avx512}.cpp):
+//
+//   depthColumns, sliceColumns   lighting/tile_bounds_kernel.inc, for
+//                                computeTileDepthBounds (tile_bounds.h)
+//   binLight<kClusters>          lighting/light_bins_kernel.inc, for
+//                                buildTileLightLists (cull.h)
+//
+// Plain data only: these declarations are seen by code compiled with wider
+// instructions than the rest of the library.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace tessera {
+
+// The tile depth bounds as arrays (tile t = ty * tiles_x + tx), so that a
+// row of tiles is one vector load per field.
+struct TileBoundsView {
+  const float* z_min;
+  const float* z_max;
+  const float* slice_scale;
+  const uint32_t* slice_mask;
+  int tiles_x;
+};
+
+// A light's candidate tiles, [tx0, tx1] x [ty0, ty1], and its view-depth
+// interval [lo, hi].
+struct LightRect {
+  int tx0, ty0, tx1, ty1;
+  float lo, hi;
+};
+
+// Room past the kept tiles that binLight may write (a whole vector's worth).
+inline constexpr size_t kBinSlack = 16;
+
+// Each kernel translation unit defines these in its own namespace.
+//   depthColumns: lo[x], hi[x] = min / max of lo[x], hi[x] and the covered
+//     depths of column x over `rows` rows (stride apart) of width pixels.
+//   sliceColumns: mask[x] |= the slice bit (z_min[x], scale[x]) of each
+//     covered pixel of column x.
+//   binLight, binLightClusters: appends (tile, light) to tiles[] / lights[]
+//     for every tile of the rect whose bounds the light's interval meets
+//     (and, for clusters, whose occupied slices it meets), in tile order,
+//     and counts them in per_tile[t]; returns how many. tiles[] and
+//     lights[] need room for every tile of the rect plus kBinSlack.
+#define TESSERA_DECLARE_CULL_KERNELS(ns)                                                     \
+  namespace ns {                                                                             \
+  void depthColumns(const float* depth, const uint32_t* visibility, size_t stride, int width, \
+                    int rows, uint32_t no_primitive, float* lo, float* hi);                  \
+  void sliceColumns(const float* depth, const uint32_t* visibility, size_t stride, int width, \
+                    int rows, uint32_t no_primitive, const float* z_min, const float* scale,  \
+                    uint32_t* mask);                                                          \
+  size_t binLight(const TileBoundsView& bounds, const LightRect& rect, uint32_t light,       \
+                  uint32_t* tiles, uint32_t* lights, uint32_t* per_tile);                    \
+  size_t binLightClusters(const TileBoundsView& bounds, const LightRect& rect,               \
+                          uint32_t light, uint32_t* tiles, uint32_t* lights,                 \
+                          uint32_t* per_tile);                                               \
+  }
+TESSERA_DECLARE_CULL_KERNELS(cull_scalar)
+#if TESSERA_HAVE_AVX2
+TESSERA_DECLARE_CULL_KERNELS(cull_avx2)
+#endif
+#if TESSERA_HAVE_AVX512
+TESSERA_DECLARE_CULL_KERNELS(cull_avx512)
+#endif
+#undef TESSERA_DECLARE_CULL_KERNELS
+
+}  // namespace tessera
