@@ -6,7 +6,6 @@
 #include <cstring>
 #include <memory>
 
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "core/denormals.h"
@@ -58,6 +57,14 @@ struct TileScratch {
   };
   Run runs[kMaxTilePixels];
 };
+
+// The calling thread's scratch, kept for the thread's life: allocated per
+// pass (160 KB a thread, zero-filled by make_unique), it cost page faults
+// and a memset in every frame.
+TileScratch& tileScratch() {
+  thread_local std::unique_ptr<TileScratch> scratch(new TileScratch);
+  return *scratch;
+}
 
 inline void copyRun(const Plane<float>& plane, size_t p, int length, float* dst) {
   std::memcpy(dst, plane.data() + p, size_t(length) * sizeof(float));
@@ -182,8 +189,6 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
 
   t0 = Clock::now();
   const LightSoA soa = makeLightSoA(lights);
-  tbb::enumerable_thread_specific<std::unique_ptr<TileScratch>> scratch(
-      [] { return std::make_unique<TileScratch>(); });
   std::atomic<uint64_t> evaluations{0}, covered{0};
   tbb::parallel_for(0, grid.count(), [&](int tile) {
     const int x0 = (tile % grid.tiles_x) * grid.tile, y0 = (tile / grid.tiles_x) * grid.tile;
@@ -193,7 +198,7 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
     if (!options.toon && options.path == LightingPath::Simd) {
       const ScopedFlushDenormals no_denormals;  // core/denormals.h: 2x in the kernel
       const uint64_t tile_covered = shadeTileSimd(gb, camera, lights, soa, settings, options, x0,
-                                                  y0, x1, y1, ids, count, *scratch.local(), out,
+                                                  y0, x1, y1, ids, count, tileScratch(), out,
                                                   light_count);
       covered += tile_covered;
       evaluations += tile_covered * count;
