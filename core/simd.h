@@ -43,6 +43,8 @@ struct Scalar {
   static F min(F a, F b) { return a < b ? a : b; }
   static F max(F a, F b) { return a > b ? a : b; }
   static F div(F a, F b) { return a / b; }
+  static F sqrt(F a) { return std::sqrt(a); }
+  static F abs(F a) { return std::fabs(a); }
   static F rsqrt(F a) { return 1.0f / std::sqrt(a); }
   static F rcp(F a) { return 1.0f / a; }
   static F floor(F a) { return std::floor(a); }
@@ -51,6 +53,7 @@ struct Scalar {
   static M gt(F a, F b) { return a > b; }
   static M eq(F a, F b) { return a == b; }
   static M andM(M a, M b) { return a && b; }
+  static M notM(M a) { return !a; }
   static bool any(M m) { return m; }
   static F select(M m, F t, F f) { return m ? t : f; }
   static I toInt(F a) { return int32_t(a); }  // truncates
@@ -101,6 +104,8 @@ struct Avx2 {
   static F min(F a, F b) { return _mm256_min_ps(a, b); }
   static F max(F a, F b) { return _mm256_max_ps(a, b); }
   static F div(F a, F b) { return _mm256_div_ps(a, b); }
+  static F sqrt(F a) { return _mm256_sqrt_ps(a); }
+  static F abs(F a) { return _mm256_and_ps(a, _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF))); }
   static F rsqrt(F a) {  // 12-bit estimate + one Newton step: ~23 bits
     const F y = _mm256_rsqrt_ps(a);
     return y * fma(_mm256_set1_ps(-0.5f) * a, y * y, _mm256_set1_ps(1.5f));
@@ -115,6 +120,7 @@ struct Avx2 {
   static M gt(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }
   static M eq(F a, F b) { return _mm256_cmp_ps(a, b, _CMP_EQ_OQ); }
   static M andM(M a, M b) { return _mm256_and_ps(a, b); }
+  static M notM(M a) { return _mm256_xor_ps(a, _mm256_castsi256_ps(_mm256_set1_epi32(-1))); }
   static bool any(M m) { return _mm256_movemask_ps(m) != 0; }
   static F select(M m, F t, F f) { return _mm256_blendv_ps(f, t, m); }
   static I toInt(F a) { return _mm256_cvttps_epi32(a); }
@@ -178,6 +184,10 @@ struct Avx512 {
   static F min(F a, F b) { return _mm512_min_ps(a, b); }
   static F max(F a, F b) { return _mm512_max_ps(a, b); }
   static F div(F a, F b) { return _mm512_div_ps(a, b); }
+  static F sqrt(F a) { return _mm512_sqrt_ps(a); }
+  static F abs(F a) {
+    return _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(a), _mm512_set1_epi32(0x7FFFFFFF)));
+  }
   static F rsqrt(F a) {  // 14-bit estimate + one Newton step: ~24 bits
     const F y = _mm512_rsqrt14_ps(a);
     return y * fma(_mm512_set1_ps(-0.5f) * a, y * y, _mm512_set1_ps(1.5f));
@@ -192,6 +202,7 @@ struct Avx512 {
   static M gt(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_GT_OQ); }
   static M eq(F a, F b) { return _mm512_cmp_ps_mask(a, b, _CMP_EQ_OQ); }
   static M andM(M a, M b) { return M(a & b); }
+  static M notM(M a) { return M(~a); }
   static bool any(M m) { return m != 0; }
   static F select(M m, F t, F f) { return _mm512_mask_blend_ps(m, f, t); }
   static I toInt(F a) { return _mm512_cvttps_epi32(a); }

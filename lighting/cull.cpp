@@ -1,6 +1,7 @@
 #include "lighting/cull.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <memory>
 #include <numeric>
@@ -8,7 +9,6 @@
 
 #include <tbb/parallel_for.h>
 
-#include "gbuffer/tile_divider.h"
 #include "lighting/cull_kernels.h"
 
 namespace tessera {
@@ -24,54 +24,6 @@ constexpr size_t kMinLightsPerChunk = 256;
 
 size_t lightsPerChunk(size_t n) {
   return std::max(kMinLightsPerChunk, (n + kMaxLightChunks - 1) / kMaxLightChunks);
-}
-
-struct PixelRect {
-  double x0, y0, x1, y1;  // pixels, inclusive bounds of where the sphere can project
-};
-
-// Screen bound of one axis of a view-space sphere under perspective: the
-// tangent lines x = t * depth from the eye, t = (c d +- r sqrt(c^2 + d^2 - r^2)) / (d^2 - r^2).
-void tangentRange(double c, double d, double r, double& lo, double& hi) {
-  const double den = d * d - r * r;
-  const double root = r * std::sqrt(std::max(c * c + den, 0.0));
-  lo = (c * d - root) / den;
-  hi = (c * d + root) / den;
-}
-
-// False when the sphere cannot be seen at all.
-bool screenRect(const FrameCamera& cam, const Vec3& centre_view, double r, PixelRect& rect) {
-  const double w = cam.width, h = cam.height;
-  const double c_x = centre_view.x, c_y = centre_view.y, d = -double(centre_view.z);
-  double nx0, nx1, ny0, ny1;  // NDC
-  if (cam.camera.projection == ProjectionType::Orthographic) {
-    nx0 = (c_x - r) / cam.half_width;
-    nx1 = (c_x + r) / cam.half_width;
-    ny0 = (c_y - r) / cam.half_height;
-    ny1 = (c_y + r) / cam.half_height;
-  } else {
-    if (d + r <= 0.0) return false;  // wholly behind the eye
-    if (d - r <= 1e-6 * std::max(r, 1.0)) {
-      rect = PixelRect{0.0, 0.0, w - 1.0, h - 1.0};  // reaches the eye plane: anywhere
-      return true;
-    }
-    tangentRange(c_x, d, r, nx0, nx1);
-    tangentRange(c_y, d, r, ny0, ny1);
-    nx0 /= cam.half_width;
-    nx1 /= cam.half_width;
-    ny0 /= cam.half_height;
-    ny1 /= cam.half_height;
-  }
-  // One pixel of padding absorbs the rounding of the bound itself.
-  rect.x0 = (nx0 + 1.0) * 0.5 * w - 1.0;
-  rect.x1 = (nx1 + 1.0) * 0.5 * w + 1.0;
-  rect.y0 = (1.0 - ny1) * 0.5 * h - 1.0;
-  rect.y1 = (1.0 - ny0) * 0.5 * h + 1.0;
-  if (!(rect.x0 <= rect.x1 && rect.y0 <= rect.y1)) {  // NaN from a degenerate camera
-    rect = PixelRect{0.0, 0.0, w - 1.0, h - 1.0};     // conservative: anywhere
-    return true;
-  }
-  return rect.x1 >= 0.0 && rect.y1 >= 0.0 && rect.x0 <= w - 1.0 && rect.y0 <= h - 1.0;
 }
 
 // One chunk of lights binned: its (tile, light) pairs in light order, as
@@ -114,19 +66,59 @@ struct TileBoundsArrays {
   }
 };
 
+using LightRectsFn = void (*)(const RectCamera&, const LightSpheres&, LightRects&);
 using BinLightFn = size_t (*)(const TileBoundsView&, const LightRect&, uint32_t, uint32_t*,
                               uint32_t*, uint32_t*);
 
-BinLightFn binLightKernel(KernelIsa isa, bool clusters) {
+struct CullKernels {
+  LightRectsFn rects;
+  BinLightFn bin;
+};
+
+CullKernels cullKernels(KernelIsa isa, bool clusters) {
   switch (isa) {
 #if TESSERA_HAVE_AVX512
-    case KernelIsa::Avx512: return clusters ? cull_avx512::binLightClusters : cull_avx512::binLight;
+    case KernelIsa::Avx512:
+      return {cull_avx512::lightRects, clusters ? cull_avx512::binLightClusters : cull_avx512::binLight};
 #endif
 #if TESSERA_HAVE_AVX2
-    case KernelIsa::Avx2: return clusters ? cull_avx2::binLightClusters : cull_avx2::binLight;
+    case KernelIsa::Avx2:
+      return {cull_avx2::lightRects, clusters ? cull_avx2::binLightClusters : cull_avx2::binLight};
 #endif
-    default: return clusters ? cull_scalar::binLightClusters : cull_scalar::binLight;
+    default:
+      return {cull_scalar::lightRects, clusters ? cull_scalar::binLightClusters : cull_scalar::binLight};
   }
+}
+
+RectCamera rectCamera(const FrameCamera& cam, const LightingTileGrid& grid) {
+  RectCamera rc{};
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) rc.view[r][c] = cam.world_to_view[c][r];  // GLM: [column][row]
+  }
+  rc.width = float(cam.width);
+  rc.height = float(cam.height);
+  rc.x_scale = float(0.5 * cam.width / cam.half_width);
+  rc.y_scale = float(0.5 * cam.height / cam.half_height);
+  rc.tile = float(grid.tile);
+  rc.orthographic = cam.camera.projection == ProjectionType::Orthographic;
+  return rc;
+}
+
+// Lights [first, first + count) as a batch of bounding spheres; unused
+// lanes hold a point at the origin.
+void loadSpheres(const LightSet& set, size_t first, int count, LightSpheres& s) {
+  for (int k = 0; k < kRectBatch; ++k) {
+    LightBound b{Vec3(0.0f), 0.0f};
+    if (k < count) b = lightBound(set.lights[first + size_t(k)]);
+    s.x[k] = b.centre.x;
+    s.y[k] = b.centre.y;
+    s.z[k] = b.centre.z;
+    s.radius[k] = b.radius;
+  }
+}
+
+LightRect rectOf(const LightRects& r, int k) {
+  return LightRect{r.tx0[k], r.ty0[k], r.tx1[k], r.ty1[k], r.lo[k], r.hi[k]};
 }
 
 }  // namespace
@@ -167,31 +159,16 @@ LightBound lightBound(const PreparedLight& l) {
   return cone.radius < point.radius ? cone : point;
 }
 
-namespace {
-std::optional<LightRect> tileRectOf(const PreparedLight& light, const FrameCamera& camera,
-                                    const LightingTileGrid& grid,
-                                    const raster::TileDivider& tile_of) {
-  const LightBound b = lightBound(light);
-  LightRect rect{0, 0, grid.tiles_x - 1, grid.tiles_y - 1, -kInfinity, kInfinity};
-  if (!std::isfinite(b.radius)) return rect;  // distant: everywhere
-  const Vec3 cv = Vec3(camera.world_to_view * Vec4(b.centre, 1.0f));
-  PixelRect r;
-  if (!screenRect(camera, cv, double(b.radius), r)) return std::nullopt;
-  // screenRect guarantees overlap with the image; clamp before converting.
-  rect.tx0 = int(tile_of(int32_t(std::max(r.x0, 0.0))));
-  rect.ty0 = int(tile_of(int32_t(std::max(r.y0, 0.0))));
-  rect.tx1 = int(tile_of(int32_t(std::min(r.x1, grid.width - 1.0))));
-  rect.ty1 = int(tile_of(int32_t(std::min(r.y1, grid.height - 1.0))));
-  const float depth = -cv.z;  // view depth along the camera's forward axis
-  rect.lo = depth - b.radius;
-  rect.hi = depth + b.radius;
-  return rect;
-}
-}  // namespace
-
 std::optional<LightRect> lightTileRect(const PreparedLight& light, const FrameCamera& camera,
-                                       const LightingTileGrid& grid) {
-  return tileRectOf(light, camera, grid, raster::TileDivider(grid.tile));
+                                       const LightingTileGrid& grid, KernelIsa isa) {
+  LightSet one;
+  one.lights.push_back(light);
+  LightSpheres spheres;
+  loadSpheres(one, 0, 1, spheres);
+  LightRects rects;
+  cullKernels(isa, false).rects(rectCamera(camera, grid), spheres, rects);
+  if (!(rects.visible & 1u)) return std::nullopt;
+  return rectOf(rects, 0);
 }
 
 TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camera,
@@ -209,23 +186,32 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
   const size_t per_chunk = lightsPerChunk(n);
   const size_t chunk_count = (n + per_chunk - 1) / per_chunk;
   std::vector<ChunkBins> chunks(chunk_count);
-  const raster::TileDivider tile_of(grid.tile);
   const TileBoundsArrays arrays(bounds);
   const TileBoundsView view = arrays.view(grid.tiles_x);
-  const BinLightFn bin = binLightKernel(isa, mode == CullingMode::Clusters);
+  const CullKernels kernel = cullKernels(isa, mode == CullingMode::Clusters);
+  const RectCamera rect_camera = rectCamera(camera, grid);
 
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
     ChunkBins& bins = chunks[c];
     bins.per_tile.assign(tiles, 0);
     const size_t first = c * per_chunk, last = std::min(n, first + per_chunk);
     bins.reserve(8 * (last - first));  // lights touch a few tiles each; grows past that
-    for (size_t i = first; i < last; ++i) {
-      const std::optional<LightRect> rect = tileRectOf(set.lights[i], camera, grid, tile_of);
-      if (!rect) continue;
-      bins.reserve(size_t(rect->tx1 - rect->tx0 + 1) * size_t(rect->ty1 - rect->ty0 + 1) +
-                   kBinSlack);
-      bins.size += bin(view, *rect, uint32_t(i), bins.tiles.get() + bins.size,
-                       bins.lights.get() + bins.size, bins.per_tile.data());
+    LightSpheres spheres;
+    LightRects rects;
+    for (size_t i0 = first; i0 < last; i0 += kRectBatch) {
+      const int count = int(std::min<size_t>(kRectBatch, last - i0));
+      loadSpheres(set, i0, count, spheres);
+      kernel.rects(rect_camera, spheres, rects);
+      // The batch's visible lights, in ascending order.
+      for (uint32_t todo = rects.visible & ((1u << count) - 1u); todo; todo &= todo - 1u) {
+        const int k = std::countr_zero(todo);
+        const LightRect rect = rectOf(rects, k);
+        bins.reserve(size_t(rect.tx1 - rect.tx0 + 1) * size_t(rect.ty1 - rect.ty0 + 1) +
+                     kBinSlack);
+        bins.size += kernel.bin(view, rect, uint32_t(i0) + uint32_t(k),
+                                bins.tiles.get() + bins.size, bins.lights.get() + bins.size,
+                                bins.per_tile.data());
+      }
     }
   });
 

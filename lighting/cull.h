@@ -56,8 +56,11 @@ LightBound lightBound(const PreparedLight& light);
 
 // The tiles a light's bound can project to and its view-depth interval;
 // nullopt when it cannot be seen. Distant lights: every tile, any depth.
+// In float, with margins (lighting/light_rects_kernel.inc); every ISA gives
+// the same rect.
 std::optional<LightRect> lightTileRect(const PreparedLight& light, const FrameCamera& camera,
-                                       const LightingTileGrid& grid);
+                                       const LightingTileGrid& grid,
+                                       KernelIsa isa = KernelIsa::Scalar);
 
 // A light is in tile t's list when t is in its rect and t's bounds pass
 // its interval: !empty, not hi < z_min, not lo > z_max, and for clusters

@@ -3,6 +3,7 @@
 //
 //   depthColumns, sliceColumns   lighting/tile_bounds_kernel.inc, for
 //                                computeTileDepthBounds (tile_bounds.h)
+//   lightRects                   lighting/light_rects_kernel.inc, and
 //   binLight<kClusters>          lighting/light_bins_kernel.inc, for
 //                                buildTileLightLists (cull.h)
 //
@@ -32,6 +33,28 @@ struct LightRect {
   float lo, hi;
 };
 
+// What lightRects needs of the camera and the tile grid.
+struct RectCamera {
+  float view[3][4];       // rows of world_to_view: view x, y, z of a world point
+  float width, height;    // pixels
+  float x_scale, y_scale;  // pixels per unit of image-plane tangent (perspective)
+                           // or of view-space distance (orthographic)
+  float tile;             // lighting tile size in pixels
+  bool orthographic;
+};
+
+// Light bounding spheres, world space, a batch at a time. Distant lights
+// have an infinite radius.
+inline constexpr int kRectBatch = 16;
+struct alignas(64) LightSpheres {
+  alignas(64) float x[kRectBatch], y[kRectBatch], z[kRectBatch], radius[kRectBatch];
+};
+struct alignas(64) LightRects {
+  alignas(64) int32_t tx0[kRectBatch], ty0[kRectBatch], tx1[kRectBatch], ty1[kRectBatch];
+  alignas(64) float lo[kRectBatch], hi[kRectBatch];
+  uint32_t visible;  // bit k: sphere k can be seen (its rect is in the image)
+};
+
 // Room past the kept tiles that binLight may write (a whole vector's worth).
 inline constexpr size_t kBinSlack = 16;
 
@@ -40,6 +63,8 @@ inline constexpr size_t kBinSlack = 16;
 //     depths of column x over `rows` rows (stride apart) of width pixels.
 //   sliceColumns: mask[x] |= the slice bit (z_min[x], scale[x]) of each
 //     covered pixel of column x.
+//   lightRects: the LightRect of each of the kRectBatch spheres (see
+//     lighting/light_rects_kernel.inc), every ISA giving the same bits.
 //   binLight, binLightClusters: appends (tile, light) to tiles[] / lights[]
 //     for every tile of the rect whose bounds the light's interval meets
 //     (and, for clusters, whose occupied slices it meets), in tile order,
@@ -52,6 +77,7 @@ inline constexpr size_t kBinSlack = 16;
   void sliceColumns(const float* depth, const uint32_t* visibility, size_t stride, int width, \
                     int rows, uint32_t no_primitive, const float* z_min, const float* scale,  \
                     uint32_t* mask);                                                          \
+  void lightRects(const RectCamera& camera, const LightSpheres& spheres, LightRects& rects);     \
   size_t binLight(const TileBoundsView& bounds, const LightRect& rect, uint32_t light,       \
                   uint32_t* tiles, uint32_t* lights, uint32_t* per_tile);                    \
   size_t binLightClusters(const TileBoundsView& bounds, const LightRect& rect,               \

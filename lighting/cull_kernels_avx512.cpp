@@ -1,4 +1,4 @@
-// The culling kernels (tile depth bounds, light binning) compiled for
+// The culling kernels (tile depth bounds, light rects, light binning) for
 // Avx512 (flags set on this file only, in lighting/CMakeLists.txt).
 #include "core/simd.h"
 #include "lighting/cull_kernels.h"
@@ -7,4 +7,5 @@
 #define TESSERA_KERNEL_NS cull_avx512
 namespace tessera::cull_avx512 { using V = simd::Avx512; }
 #include "lighting/tile_bounds_kernel.inc"
+#include "lighting/light_rects_kernel.inc"
 #include "lighting/light_bins_kernel.inc"

@@ -1,10 +1,13 @@
 // Per-tile light culling is conservative and deterministic: the image with
 // light lists equals the image without them, and the lists do not depend on
 // the thread count.
+#include <cmath>
+#include <cstring>
 #include <optional>
 #include <random>
 #include <vector>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
@@ -163,6 +166,79 @@ TEST(LightCulling, LightListsAreTheReferencesForEveryInstructionSet) {
         EXPECT_EQ(got.lights, want.lights);
       }
     }
+  }
+}
+
+// Every point of a light's sphere that a camera sees lands in a tile of its
+// rect, at a depth in its interval; every ISA gives the same rect bit for bit.
+TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  struct Setup {
+    ProjectionType projection;
+    float yfov;
+    int width, height, tile;
+  };
+  const Setup setups[] = {{ProjectionType::Perspective, 1.0f, 320, 180, 16},
+                          {ProjectionType::Perspective, 0.2f, 640, 100, 7},
+                          {ProjectionType::Orthographic, 0.0f, 200, 150, 32}};
+  for (const Setup& setup : setups) {
+    Camera c;
+    c.projection = setup.projection;
+    c.yfov = setup.yfov;
+    c.xmag = 10.0f;
+    c.ymag = 7.5f;
+    c.camera_to_world = glm::rotate(Mat4(1.0f), 0.4f, Vec3(0.3f, 1.0f, 0.2f));
+    c.camera_to_world[3] = Vec4(2.0f, 3.0f, 4.0f, 1.0f);
+    const FrameCamera cam = makeFrameCamera(c, setup.width, setup.height);
+    const LightingTileGrid grid(setup.width, setup.height, setup.tile);
+    const Mat4 view_to_world = glm::inverse(cam.world_to_view);
+    int seen_points = 0;
+    for (int s = 0; s < 400; ++s) {
+      // View-space centres around the frustum, some behind the eye or
+      // straddling its plane; radii from 1 cm to 20 m.
+      const Vec3 centre_view(60.0f * u(rng) - 30.0f, 40.0f * u(rng) - 20.0f, 65.0f * u(rng) - 60.0f);
+      const float radius = 0.01f * std::pow(2000.0f, u(rng));
+      PreparedLight light{};
+      light.type = LightType::Point;
+      light.position = Vec3(view_to_world * Vec4(centre_view, 1.0f));
+      light.radius = radius;
+      const std::optional<LightRect> rect = lightTileRect(light, cam, grid);
+      for (KernelIsa isa : {KernelIsa::Avx2, KernelIsa::Avx512}) {
+        if (!kernelAvailable(isa)) continue;
+        const std::optional<LightRect> other = lightTileRect(light, cam, grid, isa);
+        ASSERT_EQ(other.has_value(), rect.has_value()) << isaName(isa);
+        if (!rect) continue;
+        EXPECT_EQ(std::memcmp(&*other, &*rect, sizeof(LightRect)), 0) << isaName(isa) << " sphere " << s;
+      }
+      for (int k = 0; k < 300; ++k) {
+        // A point of the ball: on its surface for half of them.
+        Vec3 dir(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f);
+        if (glm::length(dir) < 1e-3f) continue;
+        dir = glm::normalize(dir);
+        const double reach = k % 2 ? double(radius) : double(radius) * std::cbrt(double(u(rng)));
+        const glm::dvec3 p = glm::dvec3(centre_view) + glm::dvec3(dir) * reach;
+        const double depth = -p.z;
+        double px, py;
+        if (setup.projection == ProjectionType::Perspective) {
+          if (depth <= 1e-3) continue;
+          px = (p.x / depth / cam.half_width + 1.0) * 0.5 * setup.width;
+          py = (1.0 - p.y / depth / cam.half_height) * 0.5 * setup.height;
+        } else {
+          px = (p.x / cam.half_width + 1.0) * 0.5 * setup.width;
+          py = (1.0 - p.y / cam.half_height) * 0.5 * setup.height;
+        }
+        if (!(px >= 0.0 && px < setup.width && py >= 0.0 && py < setup.height)) continue;
+        ++seen_points;
+        ASSERT_TRUE(rect.has_value()) << "sphere " << s << " point at pixel " << px << "," << py;
+        const int tx = int(px) / setup.tile, ty = int(py) / setup.tile;
+        ASSERT_TRUE(tx >= rect->tx0 && tx <= rect->tx1 && ty >= rect->ty0 && ty <= rect->ty1)
+            << "sphere " << s << " pixel " << px << "," << py << " tile " << tx << "," << ty
+            << " rect " << rect->tx0 << ".." << rect->tx1 << " x " << rect->ty0 << ".." << rect->ty1;
+        ASSERT_TRUE(depth >= rect->lo && depth <= rect->hi) << "sphere " << s;
+      }
+    }
+    EXPECT_GT(seen_points, 10000);  // the spheres really are in view
   }
 }
 
