@@ -251,7 +251,8 @@ struct Avx512 {
 // (or tiles) on.
 template <class V>
 inline uint32_t leadingLanes(int n) {
-  return n >= V::kWidth ? (V::kWidth == 32 ? ~0u : (1u << V::kWidth) - 1u) : (1u << n) - 1u;
+  static_assert(V::kWidth < 32);
+  return (1u << (n < V::kWidth ? n : V::kWidth)) - 1u;
 }
 
 }  // namespace tessera::simd

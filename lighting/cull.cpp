@@ -97,6 +97,8 @@ RectCamera rectCamera(const FrameCamera& cam, const LightingTileGrid& grid) {
   }
   rc.width = float(cam.width);
   rc.height = float(cam.height);
+  rc.last_x = float(grid.width - 1);
+  rc.last_y = float(grid.height - 1);
   rc.x_scale = float(0.5 * cam.width / cam.half_width);
   rc.y_scale = float(0.5 * cam.height / cam.half_height);
   rc.tile = float(grid.tile);

@@ -36,7 +36,8 @@ struct LightRect {
 // What lightRects needs of the camera and the tile grid.
 struct RectCamera {
   float view[3][4];       // rows of world_to_view: view x, y, z of a world point
-  float width, height;    // pixels
+  float width, height;    // the camera's image, pixels
+  float last_x, last_y;   // the last pixel of the tile grid's image (rects are clamped to it)
   float x_scale, y_scale;  // pixels per unit of image-plane tangent (perspective)
                            // or of view-space distance (orthographic)
   float tile;             // lighting tile size in pixels

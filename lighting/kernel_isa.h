@@ -1,6 +1,6 @@
 // The instruction sets the lighting pass's SIMD kernels are compiled for
-// (the shading kernel, lighting/shade_tile.h, and the tile depth bounds,
-// lighting/tile_bounds.h), and which of them this build and CPU can run.
+// (the shading kernel, lighting/shade_tile.h, and the culling kernels,
+// lighting/cull_kernels.h), and which of them this build and CPU can run.
 #pragma once
 
 #include <string_view>

@@ -7,8 +7,11 @@
 // IEEE division and square root: every ISA gives the same bits, lane by
 // lane, as the scalar build. The bound stays conservative through explicit
 // margins:
-//   - the radius grows by 1e-5 of itself plus 1e-6 of the view-space
-//     coordinates, more than the float rounding of the view transform;
+//   - the radius grows by 1e-5 of itself plus 1e-6 of the sum of the view
+//     transform's term magnitudes (|m x| + |m y| + |m z| + |m w| of each
+//     row): five times the float rounding of the transform, which grows
+//     with the world coordinates and the camera's distance from the origin,
+//     not with the (maybe small) view coordinates it produces;
 //   - each image-plane tangent t moves out by 1e-5 max|t|: its rounding is
 //     under 11 ulp of max|t| (d^2 - r^2 is formed as (d - r)(d + r), exact
 //     to 3 ulp; the numerators c d +- root err by at most 2 ulp of
@@ -33,7 +36,7 @@ inline typename V::I tileOf(typename V::F p, typename V::F last, typename V::F t
 void lightRects(const RectCamera& cam, const LightSpheres& in, LightRects& out) {
   using F = typename V::F;
   const F zero = V::set1(0.0f), one = V::set1(1.0f), inf = V::set1(INFINITY);
-  const F last_x = V::set1(cam.width - 1.0f), last_y = V::set1(cam.height - 1.0f);
+  const F last_x = V::set1(cam.last_x), last_y = V::set1(cam.last_y);
   const F half_w = V::set1(0.5f * cam.width), half_h = V::set1(0.5f * cam.height);
   const F x_scale = V::set1(cam.x_scale), y_scale = V::set1(cam.y_scale);
   const F tile = V::set1(cam.tile);
@@ -41,14 +44,18 @@ void lightRects(const RectCamera& cam, const LightSpheres& in, LightRects& out) 
     return ((V::set1(cam.view[r][0]) * x + V::set1(cam.view[r][1]) * y) +
             V::set1(cam.view[r][2]) * z) + V::set1(cam.view[r][3]);
   };
+  const auto magnitude = [&](int r, F x, F y, F z) {  // what row()'s rounding scales with
+    return ((V::abs(V::set1(cam.view[r][0]) * x) + V::abs(V::set1(cam.view[r][1]) * y)) +
+            V::abs(V::set1(cam.view[r][2]) * z)) + V::set1(std::fabs(cam.view[r][3]));
+  };
   uint32_t visible = 0;
   for (int i = 0; i < kRectBatch; i += V::kWidth) {
     const F wx = V::load(in.x + i), wy = V::load(in.y + i), wz = V::load(in.z + i);
     const F radius = V::load(in.radius + i);
     const F vx = row(0, wx, wy, wz), vy = row(1, wx, wy, wz), vz = row(2, wx, wy, wz);
     const auto finite = V::lt(radius * radius, inf);  // false for inf and NaN
-    const F r = radius * V::set1(1.00001f) +
-                V::set1(1e-6f) * ((V::abs(vx) + V::abs(vy)) + V::abs(vz));
+    const F terms = (magnitude(0, wx, wy, wz) + magnitude(1, wx, wy, wz)) + magnitude(2, wx, wy, wz);
+    const F r = radius * V::set1(1.00001f) + V::set1(1e-6f) * terms;
     const F d = zero - vz;  // view depth of the centre
     F x0, x1, y0, y1;
     auto seen = V::lt(zero, one);  // all lanes

@@ -81,10 +81,9 @@ std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
     if (!slice_masks) return;
 
     // Each column gets its tile's z_min and scale (0 and 0 for an empty
-    // tile, whose pixels are all uncovered and set no bit).
-    Plane<float> col_min, col_scale;
-    col_min.resizeUninitialized(size_t(padded));
-    col_scale.resizeUninitialized(size_t(padded));
+    // tile, whose pixels set no bit unless covered with a NaN depth, which
+    // sets bit 0 as in the reference); the padding columns get 0 too.
+    Plane<float> col_min(size_t(padded), 0.0f), col_scale(size_t(padded), 0.0f);
     Plane<uint32_t> mask(size_t(padded), 0u);
     for (int tx = 0; tx < grid.tiles_x; ++tx) {
       const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);

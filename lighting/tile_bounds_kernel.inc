@@ -7,7 +7,8 @@
 // way, and the per-tile reduction is left to the caller (one pass over the
 // strip's columns). Both functions compute exactly what the reference
 // (computeTileDepthBoundsReference) computes pixel by pixel: min, max and
-// the slice index are exact in any order.
+// the slice index are exact in any order (but for which of -0 and +0 a
+// range starts at, which compare equal).
 
 namespace tessera::TESSERA_KERNEL_NS {
 

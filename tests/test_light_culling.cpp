@@ -171,6 +171,9 @@ TEST(LightCulling, LightListsAreTheReferencesForEveryInstructionSet) {
 
 // Every point of a light's sphere that a camera sees lands in a tile of its
 // rect, at a depth in its interval; every ISA gives the same rect bit for bit.
+// The points and their projection are computed in double from the light's
+// float position and the camera's float matrix, for cameras near the origin
+// and far from it (where the float view transform rounds most).
 TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
   std::mt19937 rng(31);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -178,10 +181,13 @@ TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
     ProjectionType projection;
     float yfov;
     int width, height, tile;
+    float offset;  // the camera's distance from the world origin, roughly
   };
-  const Setup setups[] = {{ProjectionType::Perspective, 1.0f, 320, 180, 16},
-                          {ProjectionType::Perspective, 0.2f, 640, 100, 7},
-                          {ProjectionType::Orthographic, 0.0f, 200, 150, 32}};
+  const Setup setups[] = {{ProjectionType::Perspective, 1.0f, 320, 180, 16, 0.0f},
+                          {ProjectionType::Perspective, 0.2f, 640, 100, 7, 0.0f},
+                          {ProjectionType::Orthographic, 0.0f, 200, 150, 32, 0.0f},
+                          {ProjectionType::Perspective, 1.0f, 320, 180, 16, 1e5f},
+                          {ProjectionType::Orthographic, 0.0f, 200, 150, 16, 1e5f}};
   for (const Setup& setup : setups) {
     Camera c;
     c.projection = setup.projection;
@@ -189,7 +195,7 @@ TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
     c.xmag = 10.0f;
     c.ymag = 7.5f;
     c.camera_to_world = glm::rotate(Mat4(1.0f), 0.4f, Vec3(0.3f, 1.0f, 0.2f));
-    c.camera_to_world[3] = Vec4(2.0f, 3.0f, 4.0f, 1.0f);
+    c.camera_to_world[3] = Vec4(2.0f + setup.offset, 3.0f, 4.0f - 0.5f * setup.offset, 1.0f);
     const FrameCamera cam = makeFrameCamera(c, setup.width, setup.height);
     const LightingTileGrid grid(setup.width, setup.height, setup.tile);
     const Mat4 view_to_world = glm::inverse(cam.world_to_view);
@@ -217,7 +223,8 @@ TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
         if (glm::length(dir) < 1e-3f) continue;
         dir = glm::normalize(dir);
         const double reach = k % 2 ? double(radius) : double(radius) * std::cbrt(double(u(rng)));
-        const glm::dvec3 p = glm::dvec3(centre_view) + glm::dvec3(dir) * reach;
+        const glm::dvec3 world = glm::dvec3(light.position) + glm::dvec3(dir) * reach;
+        const glm::dvec3 p = glm::dvec3(glm::dmat4(cam.world_to_view) * glm::dvec4(world, 1.0));
         const double depth = -p.z;
         double px, py;
         if (setup.projection == ProjectionType::Perspective) {
