@@ -194,7 +194,8 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
   stats.bounds_ms = msSince(t0);
 
   t0 = Clock::now();
-  const TileLightLists lists = buildTileLightLists(lights, camera, grid, bounds, options.culling, options.isa);
+  const TileLightLists lists =
+      buildTileLightLists(lights, camera, grid, bounds, options.culling, options.isa);
   stats.cull_ms = msSince(t0);
 
   t0 = Clock::now();
