@@ -7,10 +7,11 @@
 //
 // Counters: cull_ms (tile bounds + light lists), bounds_ms (the tile depth
 // bounds alone), evals/s (light-pixel evaluations per second, the list
-// length summed over covered pixels), lights/px (their average). BM_LightingKernelDense gives the kernel's
-// efficiency: its flop rate as a fraction of BM_FmaPeak, counting 107 flops
-// per evaluation (see lighting/shade_tile_kernel.inc); BM_LightingDense the
-// same for the whole pass (gather and write-back included).
+// length summed over covered pixels), lights/px (their average).
+// BM_LightingKernelDense gives the kernel's efficiency: its flop rate as a
+// fraction of BM_FmaPeak, counting 107 flops per evaluation (see
+// lighting/shade_tile_kernel.inc); BM_LightingDense the same for the whole
+// pass (gather and write-back included).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

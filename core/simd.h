@@ -150,7 +150,9 @@ struct Avx2 {
   static I loadMaskedI(const uint32_t* p, uint32_t bits) {
     return _mm256_maskload_epi32(reinterpret_cast<const int*>(p), laneMask(bits));
   }
-  static I loadI(const uint32_t* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p)); }
+  static I loadI(const uint32_t* p) {
+    return _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+  }
   static void storeI(uint32_t* p, I v) { _mm256_store_si256(reinterpret_cast<__m256i*>(p), v); }
   static M eqI(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpeq_epi32(a, b)); }
   static I selectI(M m, I t, I f) { return _mm256_blendv_epi8(f, t, _mm256_castps_si256(m)); }
@@ -186,7 +188,8 @@ struct Avx512 {
   static F div(F a, F b) { return _mm512_div_ps(a, b); }
   static F sqrt(F a) { return _mm512_sqrt_ps(a); }
   static F abs(F a) {
-    return _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(a), _mm512_set1_epi32(0x7FFFFFFF)));
+    const __m512i magnitude = _mm512_set1_epi32(0x7FFFFFFF);
+    return _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(a), magnitude));
   }
   static F rsqrt(F a) {  // 14-bit estimate + one Newton step: ~24 bits
     const F y = _mm512_rsqrt14_ps(a);

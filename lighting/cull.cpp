@@ -79,14 +79,16 @@ CullKernels cullKernels(KernelIsa isa, bool clusters) {
   switch (isa) {
 #if TESSERA_HAVE_AVX512
     case KernelIsa::Avx512:
-      return {cull_avx512::lightRects, clusters ? cull_avx512::binLightClusters : cull_avx512::binLight};
+      return {cull_avx512::lightRects,
+              clusters ? cull_avx512::binLightClusters : cull_avx512::binLight};
 #endif
 #if TESSERA_HAVE_AVX2
     case KernelIsa::Avx2:
       return {cull_avx2::lightRects, clusters ? cull_avx2::binLightClusters : cull_avx2::binLight};
 #endif
     default:
-      return {cull_scalar::lightRects, clusters ? cull_scalar::binLightClusters : cull_scalar::binLight};
+      return {cull_scalar::lightRects,
+              clusters ? cull_scalar::binLightClusters : cull_scalar::binLight};
   }
 }
 

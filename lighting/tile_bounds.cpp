@@ -124,7 +124,8 @@ std::vector<TileDepthBounds> computeTileDepthBoundsReference(const GBuffer& gb,
         for (int x = x0; x < x1; ++x) {
           const size_t p = gb.index(x, y);
           if (isCovered(gb.visibility[p])) {
-            b.slice_mask |= 1u << TileDepthBounds::sliceOf(b.z_min, b.slice_scale, gb.view_depth[p]);
+            const float z = gb.view_depth[p];
+            b.slice_mask |= 1u << TileDepthBounds::sliceOf(b.z_min, b.slice_scale, z);
           }
         }
       }

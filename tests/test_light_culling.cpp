@@ -203,7 +203,8 @@ TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
     for (int s = 0; s < 400; ++s) {
       // View-space centres around the frustum, some behind the eye or
       // straddling its plane; radii from 1 cm to 20 m.
-      const Vec3 centre_view(60.0f * u(rng) - 30.0f, 40.0f * u(rng) - 20.0f, 65.0f * u(rng) - 60.0f);
+      const Vec3 centre_view(60.0f * u(rng) - 30.0f, 40.0f * u(rng) - 20.0f,
+                             65.0f * u(rng) - 60.0f);
       const float radius = 0.01f * std::pow(2000.0f, u(rng));
       PreparedLight light{};
       light.type = LightType::Point;
@@ -215,7 +216,8 @@ TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
         const std::optional<LightRect> other = lightTileRect(light, cam, grid, isa);
         ASSERT_EQ(other.has_value(), rect.has_value()) << isaName(isa);
         if (!rect) continue;
-        EXPECT_EQ(std::memcmp(&*other, &*rect, sizeof(LightRect)), 0) << isaName(isa) << " sphere " << s;
+        EXPECT_EQ(std::memcmp(&*other, &*rect, sizeof(LightRect)), 0)
+            << isaName(isa) << " sphere " << s;
       }
       for (int k = 0; k < 300; ++k) {
         // A point of the ball: on its surface for half of them.
@@ -241,7 +243,8 @@ TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
         const int tx = int(px) / setup.tile, ty = int(py) / setup.tile;
         ASSERT_TRUE(tx >= rect->tx0 && tx <= rect->tx1 && ty >= rect->ty0 && ty <= rect->ty1)
             << "sphere " << s << " pixel " << px << "," << py << " tile " << tx << "," << ty
-            << " rect " << rect->tx0 << ".." << rect->tx1 << " x " << rect->ty0 << ".." << rect->ty1;
+            << " rect " << rect->tx0 << ".." << rect->tx1 << " x " << rect->ty0 << ".."
+            << rect->ty1;
         ASSERT_TRUE(depth >= rect->lo && depth <= rect->hi) << "sphere " << s;
       }
     }

@@ -43,8 +43,10 @@ GBuffer randomBounds(uint32_t seed, int w, int h) {
 bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 void expectSame(const TileDepthBounds& a, const TileDepthBounds& b, const char* what, int tile) {
-  EXPECT_TRUE(sameBits(a.z_min, b.z_min)) << what << " tile " << tile << ": " << a.z_min << " vs " << b.z_min;
-  EXPECT_TRUE(sameBits(a.z_max, b.z_max)) << what << " tile " << tile << ": " << a.z_max << " vs " << b.z_max;
+  EXPECT_TRUE(sameBits(a.z_min, b.z_min))
+      << what << " tile " << tile << ": " << a.z_min << " vs " << b.z_min;
+  EXPECT_TRUE(sameBits(a.z_max, b.z_max))
+      << what << " tile " << tile << ": " << a.z_max << " vs " << b.z_max;
   EXPECT_TRUE(sameBits(a.slice_scale, b.slice_scale)) << what << " tile " << tile;
   EXPECT_EQ(a.slice_mask, b.slice_mask) << what << " tile " << tile;
 }
