@@ -9,6 +9,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/task_handoff.h"
 #include "lighting/cull_kernels.h"
 
 namespace tessera {
@@ -194,8 +195,12 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
   const TileBoundsView view = arrays.view(grid.tiles_x);
   const CullKernels kernel = cullKernels(isa, mode == CullingMode::Clusters);
   const RectCamera rect_camera = rectCamera(camera, grid);
+  // The chunks' data crosses threads twice (core/task_handoff.h).
+  TaskHandoff binning, scattering;
 
+  binning.beforeTasks();
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
+    binning.taskBegins();
     ChunkBins& bins = chunks[c];
     bins.per_tile.assign(tiles, 0);
     const size_t first = c * per_chunk, last = std::min(n, first + per_chunk);
@@ -217,7 +222,9 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
                                 bins.per_tile.data());
       }
     }
+    binning.taskEnds();
   });
+  binning.afterTasks();
 
   // Each tile's list is its lights from chunk 0, then chunk 1, ...: every
   // chunk's count per tile becomes the slot its first light goes to. One
@@ -232,11 +239,15 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
   out.offsets[tiles] = slot;
   out.lights.resize(out.offsets[tiles]);
   // Each chunk scatters its pairs, in light order: the lists stay ascending.
+  scattering.beforeTasks();
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
+    scattering.taskBegins();
     ChunkBins& bins = chunks[c];
     uint32_t* const next = bins.per_tile.data();
     for (size_t k = 0; k < bins.size; ++k) out.lights[next[bins.tiles[k]]++] = bins.lights[k];
+    scattering.taskEnds();
   });
+  scattering.afterTasks();
   return out;
 }
 
