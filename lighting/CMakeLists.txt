@@ -1,5 +1,6 @@
 target_sources(tessera PRIVATE
   cull.cpp
+  cull_kernels.cpp
   cull_kernels_scalar.cpp
   flat_pass.cpp
   gouraud.cpp
@@ -39,6 +40,6 @@ if(TESSERA_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(cull_kernels_avx512.cpp TARGET_DIRECTORY tessera
                               PROPERTIES COMPILE_OPTIONS
                               "-mavx512f;-mavx2;-mfma;-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
-  set_source_files_properties(cull.cpp kernel_isa.cpp shade_tile.cpp tile_bounds.cpp
+  set_source_files_properties(cull_kernels.cpp kernel_isa.cpp shade_tile.cpp
                               TARGET_DIRECTORY tessera PROPERTIES COMPILE_DEFINITIONS "TESSERA_HAVE_AVX2=1;TESSERA_HAVE_AVX512=1")
 endif()

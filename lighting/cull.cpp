@@ -67,32 +67,6 @@ struct TileBoundsArrays {
   }
 };
 
-using LightRectsFn = void (*)(const RectCamera&, const LightSpheres&, LightRects&);
-using BinLightFn = size_t (*)(const TileBoundsView&, const LightRect&, uint32_t, uint32_t*,
-                              uint32_t*, uint32_t*);
-
-struct CullKernels {
-  LightRectsFn rects;
-  BinLightFn bin;
-};
-
-CullKernels cullKernels(KernelIsa isa, bool clusters) {
-  switch (isa) {
-#if TESSERA_HAVE_AVX512
-    case KernelIsa::Avx512:
-      return {cull_avx512::lightRects,
-              clusters ? cull_avx512::binLightClusters : cull_avx512::binLight};
-#endif
-#if TESSERA_HAVE_AVX2
-    case KernelIsa::Avx2:
-      return {cull_avx2::lightRects, clusters ? cull_avx2::binLightClusters : cull_avx2::binLight};
-#endif
-    default:
-      return {cull_scalar::lightRects,
-              clusters ? cull_scalar::binLightClusters : cull_scalar::binLight};
-  }
-}
-
 RectCamera rectCamera(const FrameCamera& cam, const LightingTileGrid& grid) {
   RectCamera rc{};
   for (int r = 0; r < 3; ++r) {
@@ -109,12 +83,12 @@ RectCamera rectCamera(const FrameCamera& cam, const LightingTileGrid& grid) {
   return rc;
 }
 
-// Lights [first, first + count) as a batch of bounding spheres; unused
-// lanes hold a point at the origin.
-void loadSpheres(const LightSet& set, size_t first, int count, LightSpheres& s) {
+// lights[0, count) as a batch of bounding spheres; unused lanes hold a
+// point at the origin.
+void loadSpheres(const PreparedLight* lights, int count, LightSpheres& s) {
   for (int k = 0; k < kRectBatch; ++k) {
     LightBound b{Vec3(0.0f), 0.0f};
-    if (k < count) b = lightBound(set.lights[first + size_t(k)]);
+    if (k < count) b = lightBound(lights[k]);
     s.x[k] = b.centre.x;
     s.y[k] = b.centre.y;
     s.z[k] = b.centre.z;
@@ -166,12 +140,10 @@ LightBound lightBound(const PreparedLight& l) {
 
 std::optional<LightRect> lightTileRect(const PreparedLight& light, const FrameCamera& camera,
                                        const LightingTileGrid& grid, KernelIsa isa) {
-  LightSet one;
-  one.lights.push_back(light);
   LightSpheres spheres;
-  loadSpheres(one, 0, 1, spheres);
+  loadSpheres(&light, 1, spheres);
   LightRects rects;
-  cullKernels(isa, false).rects(rectCamera(camera, grid), spheres, rects);
+  cullKernels(isa).light_rects(rectCamera(camera, grid), spheres, rects);
   if (!(rects.visible & 1u)) return std::nullopt;
   return rectOf(rects, 0);
 }
@@ -193,7 +165,8 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
   std::vector<ChunkBins> chunks(chunk_count);
   const TileBoundsArrays arrays(bounds);
   const TileBoundsView view = arrays.view(grid.tiles_x);
-  const CullKernels kernel = cullKernels(isa, mode == CullingMode::Clusters);
+  const CullKernels& kernel = cullKernels(isa);
+  const auto bin = mode == CullingMode::Clusters ? kernel.bin_light_clusters : kernel.bin_light;
   const RectCamera rect_camera = rectCamera(camera, grid);
   // The chunks' data crosses threads twice (core/task_handoff.h).
   TaskHandoff binning, scattering;
@@ -209,17 +182,16 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
     LightRects rects;
     for (size_t i0 = first; i0 < last; i0 += kRectBatch) {
       const int count = int(std::min<size_t>(kRectBatch, last - i0));
-      loadSpheres(set, i0, count, spheres);
-      kernel.rects(rect_camera, spheres, rects);
+      loadSpheres(set.lights.data() + i0, count, spheres);
+      kernel.light_rects(rect_camera, spheres, rects);
       // The batch's visible lights, in ascending order.
       for (uint32_t todo = rects.visible & ((1u << count) - 1u); todo; todo &= todo - 1u) {
         const int k = std::countr_zero(todo);
         const LightRect rect = rectOf(rects, k);
         bins.reserve(size_t(rect.tx1 - rect.tx0 + 1) * size_t(rect.ty1 - rect.ty0 + 1) +
                      kBinSlack);
-        bins.size += kernel.bin(view, rect, uint32_t(i0) + uint32_t(k),
-                                bins.tiles.get() + bins.size, bins.lights.get() + bins.size,
-                                bins.per_tile.data());
+        bins.size += bin(view, rect, uint32_t(i0) + uint32_t(k), bins.tiles.get() + bins.size,
+                         bins.lights.get() + bins.size, bins.per_tile.data());
       }
     }
     binning.taskEnds();

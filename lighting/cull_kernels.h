@@ -7,12 +7,14 @@
 //   binLight<kClusters>          lighting/light_bins_kernel.inc, for
 //                                buildTileLightLists (cull.h)
 //
-// Plain data only: these declarations are seen by code compiled with wider
-// instructions than the rest of the library.
+// Plain data and declarations only: this header is seen by code compiled
+// with wider instructions than the rest of the library.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+
+#include "lighting/kernel_isa.h"
 
 namespace tessera {
 
@@ -59,39 +61,35 @@ struct alignas(64) LightRects {
 // Room past the kept tiles that binLight may write (a whole vector's worth).
 inline constexpr size_t kBinSlack = 16;
 
-// Each kernel translation unit defines these in its own namespace.
-//   depthColumns: lo[x], hi[x] = min / max of lo[x], hi[x] and the covered
-//     depths of column x over `rows` rows (stride apart) of width pixels.
-//   sliceColumns: mask[x] |= the slice bit (z_min[x], scale[x]) of each
-//     covered pixel of column x.
-//   lightRects: the LightRect of each of the kRectBatch spheres (see
-//     lighting/light_rects_kernel.inc), every ISA giving the same bits.
-//   binLight, binLightClusters: appends (tile, light) to tiles[] / lights[]
-//     for every tile of the rect whose bounds the light's interval meets
-//     (and, for clusters, whose occupied slices it meets), in tile order,
-//     and counts them in per_tile[t]; returns how many. tiles[] and
-//     lights[] need room for every tile of the rect plus kBinSlack.
-#define TESSERA_DECLARE_CULL_KERNELS(ns)                                                     \
-  namespace ns {                                                                             \
-  void depthColumns(const float* depth, const uint32_t* visibility, size_t stride, int width, \
-                    int rows, uint32_t no_primitive, float* lo, float* hi);                  \
-  void sliceColumns(const float* depth, const uint32_t* visibility, size_t stride, int width, \
-                    int rows, uint32_t no_primitive, const float* z_min, const float* scale,  \
-                    uint32_t* mask);                                                          \
-  void lightRects(const RectCamera& camera, const LightSpheres& spheres, LightRects& rects);     \
-  size_t binLight(const TileBoundsView& bounds, const LightRect& rect, uint32_t light,       \
-                  uint32_t* tiles, uint32_t* lights, uint32_t* per_tile);                    \
-  size_t binLightClusters(const TileBoundsView& bounds, const LightRect& rect,               \
-                          uint32_t light, uint32_t* tiles, uint32_t* lights,                 \
-                          uint32_t* per_tile);                                               \
-  }
-TESSERA_DECLARE_CULL_KERNELS(cull_scalar)
-#if TESSERA_HAVE_AVX2
-TESSERA_DECLARE_CULL_KERNELS(cull_avx2)
-#endif
-#if TESSERA_HAVE_AVX512
-TESSERA_DECLARE_CULL_KERNELS(cull_avx512)
-#endif
-#undef TESSERA_DECLARE_CULL_KERNELS
+// One instruction set's culling kernels; each kernel translation unit
+// defines the functions in its own namespace (cull_scalar, cull_avx2,
+// cull_avx512).
+struct CullKernels {
+  // lo[x], hi[x] = min / max of lo[x], hi[x] and the covered depths of
+  // column x over `rows` rows (stride apart) of width pixels.
+  void (*depth_columns)(const float* depth, const uint32_t* visibility, size_t stride,
+                        int width, int rows, uint32_t no_primitive, float* lo, float* hi);
+  // mask[x] |= the slice bit (z_min[x], scale[x]) of each covered pixel of
+  // column x.
+  void (*slice_columns)(const float* depth, const uint32_t* visibility, size_t stride,
+                        int width, int rows, uint32_t no_primitive, const float* z_min,
+                        const float* scale, uint32_t* mask);
+  // The LightRect of each of the kRectBatch spheres (see
+  // lighting/light_rects_kernel.inc), every ISA giving the same bits.
+  void (*light_rects)(const RectCamera& camera, const LightSpheres& spheres, LightRects& rects);
+  // Appends (tile, light) to tiles[] / lights[] for every tile of the rect
+  // whose bounds the light's interval meets (and, for bin_light_clusters,
+  // whose occupied slices it meets), in tile order, and counts them in
+  // per_tile[t]; returns how many. tiles[] and lights[] need room for every
+  // tile of the rect plus kBinSlack.
+  size_t (*bin_light)(const TileBoundsView& bounds, const LightRect& rect, uint32_t light,
+                      uint32_t* tiles, uint32_t* lights, uint32_t* per_tile);
+  size_t (*bin_light_clusters)(const TileBoundsView& bounds, const LightRect& rect,
+                               uint32_t light, uint32_t* tiles, uint32_t* lights,
+                               uint32_t* per_tile);
+};
+
+// The kernels of `isa`; the scalar ones where this build lacks it.
+const CullKernels& cullKernels(KernelIsa isa);
 
 }  // namespace tessera

@@ -17,24 +17,6 @@ float sliceScale(const TileDepthBounds& b) {
   return range > 0.0f ? float(kDepthSlices) / range : 0.0f;
 }
 
-struct ColumnPasses {
-  void (*depth)(const float*, const uint32_t*, size_t, int, int, uint32_t, float*, float*);
-  void (*slices)(const float*, const uint32_t*, size_t, int, int, uint32_t, const float*,
-                 const float*, uint32_t*);
-};
-
-ColumnPasses columnPasses(KernelIsa isa) {
-  switch (isa) {
-#if TESSERA_HAVE_AVX512
-    case KernelIsa::Avx512: return {cull_avx512::depthColumns, cull_avx512::sliceColumns};
-#endif
-#if TESSERA_HAVE_AVX2
-    case KernelIsa::Avx2: return {cull_avx2::depthColumns, cull_avx2::sliceColumns};
-#endif
-    default: return {cull_scalar::depthColumns, cull_scalar::sliceColumns};
-  }
-}
-
 // A tile whose pixels' depths span [z_min, z_max]: empty when z_min > z_max.
 TileDepthBounds rangeBounds(float z_min, float z_max) {
   if (z_min > z_max) return TileDepthBounds{};
@@ -53,7 +35,7 @@ std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
                                                      const LightingTileGrid& grid,
                                                      KernelIsa isa, bool slice_masks) {
   std::vector<TileDepthBounds> bounds(size_t(grid.count()));
-  const ColumnPasses kernel = columnPasses(isa);
+  const CullKernels& kernel = cullKernels(isa);
   const int padded = (grid.width + kWidestVector - 1) / kWidestVector * kWidestVector;
   // One task per strip of one tile row. The kernels walk it row by row
   // (whole image rows: the hardware prefetchers follow them), keeping one
@@ -67,7 +49,8 @@ std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
     TileDepthBounds* const row = bounds.data() + size_t(ty) * size_t(grid.tiles_x);
 
     Plane<float> lo(size_t(padded), kInfinity), hi(size_t(padded), -kInfinity);
-    kernel.depth(depth, vis, stride, grid.width, rows, kNoPrimitive, lo.data(), hi.data());
+    kernel.depth_columns(depth, vis, stride, grid.width, rows, kNoPrimitive, lo.data(),
+                         hi.data());
     for (int tx = 0; tx < grid.tiles_x; ++tx) {
       const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
       float z_min = kInfinity, z_max = -kInfinity;
@@ -90,8 +73,8 @@ std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
       std::fill(col_min.data() + x0, col_min.data() + x1, row[tx].z_min);
       std::fill(col_scale.data() + x0, col_scale.data() + x1, row[tx].slice_scale);
     }
-    kernel.slices(depth, vis, stride, grid.width, rows, kNoPrimitive, col_min.data(),
-                  col_scale.data(), mask.data());
+    kernel.slice_columns(depth, vis, stride, grid.width, rows, kNoPrimitive, col_min.data(),
+                         col_scale.data(), mask.data());
     for (int tx = 0; tx < grid.tiles_x; ++tx) {
       const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
       uint32_t m = 0;
