@@ -1,6 +1,7 @@
 // Per-tile light culling is conservative and deterministic: the image with
 // light lists equals the image without them, and the lists do not depend on
 // the thread count.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <optional>
@@ -169,11 +170,77 @@ TEST(LightCulling, LightListsAreTheReferencesForEveryInstructionSet) {
   }
 }
 
+// A rect of the whole image contains every point; this bounds it from the
+// other side. The sphere's exact projection, in double, grown by twice the
+// margins lighting/light_rects_kernel.inc states (radius: 1e-5 of itself and
+// 1e-6 of the view transform's term magnitudes; tangents: 1e-5 of the
+// largest; one pixel), must contain the rect, and a sphere whose grown
+// projection misses the image must have none. Spheres within 1e-3 of their
+// radius of the eye plane may cover anything.
+void expectRectWithinGrownProjection(const std::optional<LightRect>& rect,
+                                     const PreparedLight& light, const FrameCamera& cam,
+                                     const LightingTileGrid& grid, int sphere) {
+  const glm::dmat4 view(cam.world_to_view);
+  const glm::dvec3 centre(light.position);
+  const glm::dvec3 cv = glm::dvec3(view * glm::dvec4(centre, 1.0));
+  double terms = 0.0;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) terms += std::fabs(view[c][r] * centre[c]);
+    terms += std::fabs(view[3][r]);
+  }
+  const double grown = double(light.radius) * (1.0 + 2e-5) + 2e-6 * terms;
+  const double d = -cv.z, w = cam.width, h = cam.height;
+  const double x_scale = 0.5 * w / cam.half_width, y_scale = 0.5 * h / cam.half_height;
+  double x0, x1, y0, y1;
+  if (cam.camera.projection == ProjectionType::Orthographic) {
+    x0 = (cv.x - grown) * x_scale + 0.5 * w - 2.0;
+    x1 = (cv.x + grown) * x_scale + 0.5 * w + 2.0;
+    y0 = 0.5 * h - (cv.y + grown) * y_scale - 2.0;
+    y1 = 0.5 * h - (cv.y - grown) * y_scale + 2.0;
+  } else {
+    if (d + grown <= 0.0) {  // behind the eye
+      EXPECT_FALSE(rect.has_value()) << "sphere " << sphere;
+      return;
+    }
+    if (d - grown <= 1e-3 * grown) return;
+    const double den = (d - grown) * (d + grown);
+    const auto tangents = [&](double c, double& t0, double& t1) {
+      const double root = grown * std::sqrt(c * c + den);
+      t0 = (c * d - root) / den;
+      t1 = (c * d + root) / den;
+      const double margin = 2e-5 * std::max(std::fabs(t0), std::fabs(t1));
+      t0 -= margin;
+      t1 += margin;
+    };
+    double tx0, tx1, ty0, ty1;
+    tangents(cv.x, tx0, tx1);
+    tangents(cv.y, ty0, ty1);
+    x0 = tx0 * x_scale + 0.5 * w - 2.0;
+    x1 = tx1 * x_scale + 0.5 * w + 2.0;
+    y0 = 0.5 * h - ty1 * y_scale - 2.0;
+    y1 = 0.5 * h - ty0 * y_scale + 2.0;
+  }
+  if (x1 < 0.0 || y1 < 0.0 || x0 > w - 1.0 || y0 > h - 1.0) {
+    EXPECT_FALSE(rect.has_value()) << "sphere " << sphere << " cannot be seen";
+    return;
+  }
+  if (!rect) return;  // containment, checked by the caller, decides whether it may be empty
+  const auto tile_x = [&](double x) { return int(std::clamp(x, 0.0, w - 1.0)) / grid.tile; };
+  const auto tile_y = [&](double y) { return int(std::clamp(y, 0.0, h - 1.0)) / grid.tile; };
+  EXPECT_GE(rect->tx0, tile_x(x0)) << "sphere " << sphere;
+  EXPECT_LE(rect->tx1, tile_x(x1)) << "sphere " << sphere;
+  EXPECT_GE(rect->ty0, tile_y(y0)) << "sphere " << sphere;
+  EXPECT_LE(rect->ty1, tile_y(y1)) << "sphere " << sphere;
+  EXPECT_GE(rect->lo, d - grown - 1e-6 * std::fabs(d)) << "sphere " << sphere;
+  EXPECT_LE(rect->hi, d + grown + 1e-6 * std::fabs(d)) << "sphere " << sphere;
+}
+
 // Every point of a light's sphere that a camera sees lands in a tile of its
 // rect, at a depth in its interval; every ISA gives the same rect bit for bit.
 // The points and their projection are computed in double from the light's
 // float position and the camera's float matrix, for cameras near the origin
-// and far from it (where the float view transform rounds most).
+// and far from it (where the float view transform rounds most). Each rect
+// is also bounded from outside (expectRectWithinGrownProjection).
 TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
   std::mt19937 rng(31);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
@@ -219,6 +286,7 @@ TEST(LightCulling, LightRectContainsEverySeenPointOfItsSphere) {
         EXPECT_EQ(std::memcmp(&*other, &*rect, sizeof(LightRect)), 0)
             << isaName(isa) << " sphere " << s;
       }
+      expectRectWithinGrownProjection(rect, light, cam, grid, s);
       for (int k = 0; k < 300; ++k) {
         // A point of the ball: on its surface for half of them.
         Vec3 dir(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f);
