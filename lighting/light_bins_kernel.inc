@@ -9,7 +9,7 @@
 // them at once, and the tiles that pass are packed into the output with a
 // compress store. No branch depends on a test's outcome, which no predictor
 // could guess. Every test gives exactly the scalar answer of
-// TileDepthBounds (empty, the range test, sliceMaskMeeting), lane by lane.
+// TileDepthBounds (empty, the range test, sliceMask), lane by lane.
 
 namespace tessera::TESSERA_KERNEL_NS {
 

@@ -29,14 +29,11 @@ struct TileDepthBounds {
   float slice_scale = 0.0f;           // 1 / w = 32 / (z_max - z_min); 0 for a degenerate range
   bool empty() const { return z_min > z_max; }
   // The slices a depth interval [lo, hi] touches (all 32 for a degenerate range).
+  // The binning kernel (lighting/light_bins_kernel.inc) repeats it lane by
+  // lane.
   uint32_t sliceMask(float lo, float hi) const {
-    return empty() || hi < z_min || lo > z_max ? 0u : sliceMaskMeeting(lo, hi);
-  }
-  // sliceMask of an interval that meets [z_min, z_max] of a non-empty tile,
-  // without branches (for the culling loop; any other interval gives some
-  // mask, never undefined behaviour).
-  uint32_t sliceMaskMeeting(float lo, float hi) const {
-    if (!(z_max > z_min)) return ~0u;  // a select, not a branch, in practice
+    if (empty() || hi < z_min || lo > z_max) return 0u;
+    if (!(z_max > z_min)) return ~0u;
     const int a = sliceOf(z_min, slice_scale, lo > z_min ? lo : z_min);
     const int b = sliceOf(z_min, slice_scale, hi < z_max ? hi : z_max);
     return (~0u >> (kDepthSlices - 1 - b)) & (~0u << a);  // bits a..b
