@@ -37,14 +37,17 @@ target_compile_options(tessera_warnings INTERFACE
 # Before the first use of CMAKE_INSTALL_INCLUDEDIR (the include paths below).
 include(GNUInstallDirs)
 
-add_library(tessera STATIC)
-add_library(tessera::tessera ALIAS tessera)
-target_compile_features(tessera PUBLIC cxx_std_20)
-set_target_properties(tessera PROPERTIES CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
-target_include_directories(tessera PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tessera>)
-# Sanitizer and fuzzer flags travel as an INTERFACE target too, PUBLIC in the
+# The public API: include/tessera/, the only headers installed. Every layer
+# sees it; users see nothing else.
+add_library(tessera_api INTERFACE)
+target_include_directories(tessera_api INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(tessera_api INTERFACE cxx_std_20)
+target_link_libraries(tessera_api INTERFACE glm::glm)
+set_target_properties(tessera_api PROPERTIES EXPORT_NAME api)
+
+# Sanitizer and fuzzer flags travel as an INTERFACE target, PUBLIC in the
 # build tree only, so tests, the CLI and the fuzzers are built alike.
 add_library(tessera_sanitize INTERFACE)
 if(TESSERA_SANITIZE)
@@ -59,15 +62,23 @@ if(TESSERA_FUZZ)
   target_compile_options(tessera_sanitize INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
-target_link_libraries(tessera
-  PUBLIC glm::glm TBB::tbb $<BUILD_INTERFACE:tessera_sanitize>
-  PRIVATE OpenEXR::OpenEXR TinyGLTF::TinyGLTF PNG::PNG Threads::Threads
-          nlohmann_json::nlohmann_json
-          $<BUILD_INTERFACE:tessera_warnings>)
-
+# The layers, bottom to top; each is a static library (cmake/TesseraLayers.cmake)
+# that sees only its own folder, the folders of the layers below it and the
+# public headers, so an upward #include does not compile.
+include(cmake/TesseraLayers.cmake)
+set(TESSERA_LAYERS core scene gbuffer lighting render output)
 add_subdirectory(core)
+add_subdirectory(scene)
 add_subdirectory(gbuffer)
 add_subdirectory(lighting)
+add_subdirectory(render)
+add_subdirectory(output)
+tessera_check_public_includes()
+
+# tessera::tessera: the whole library, what a user links.
+add_library(tessera INTERFACE)
+add_library(tessera::tessera ALIAS tessera)
+target_link_libraries(tessera INTERFACE tessera_output tessera_render)
 
 if(TESSERA_BUILD_APP)
   add_subdirectory(app)
@@ -90,12 +101,13 @@ endif()
 
 if(TESSERA_INSTALL)
   include(CMakePackageConfigHelpers)
-  foreach(dir core gbuffer lighting)
-    install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tessera/${dir}
-            FILES_MATCHING PATTERN "*.h")
+  install(DIRECTORY include/tessera DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(layer_targets)
+  foreach(layer IN LISTS TESSERA_LAYERS)
+    list(APPEND layer_targets tessera_${layer})
   endforeach()
-  install(TARGETS tessera EXPORT tesseraTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(TARGETS tessera tessera_api ${layer_targets}
+          EXPORT tesseraTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(EXPORT tesseraTargets NAMESPACE tessera::
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tessera)
   configure_package_config_file(cmake/tesseraConfig.cmake.in

@@ -235,7 +235,7 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
         // 2^44 MB is 16 EiB: anything above overflows bytes.
         if (ec != std::errc() || ptr != end || mb == 0 || mb >= (uint64_t{1} << 44))
           return usage("--memory-budget expects a size in MB >= 1, got '" + v + "'");
-        o.memory_budget = mb << 20;
+        o.settings.memory_budget = mb << 20;
       } else if (a == "--width" || a == "--height" || a == "--threads" || a == "--tile" ||
                  a == "--toon-bands" || a == "--outline-width" || a == "--scene") {
         Expected<int> n = parseInt(a, v);

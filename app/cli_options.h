@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.h"
-#include "core/frame_output.h"
-#include "core/render.h"
+#include <tessera/error.h>
+#include <tessera/output.h>
+#include <tessera/renderer.h>
 
 namespace tessera::cli {
 
@@ -30,7 +30,6 @@ struct RenderOptions {
   bool quiet = false;
   // Folders besides the scene's own that its buffers and images may come from.
   std::vector<std::filesystem::path> allow_paths;
-  uint64_t memory_budget = 0;  // bytes; 0: core/resource_budget.h's default
 };
 
 enum class Command { Help, RenderHelp, Version, Render };

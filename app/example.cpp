@@ -2,9 +2,9 @@
 // hundred lines. Run: build/app/tessera_example out/example.exr
 #include <cstdio>
 
-#include "core/frame_output.h"
-#include "core/render.h"
-#include "core/scene.h"
+#include <tessera/output.h>
+#include <tessera/renderer.h>
+#include <tessera/scene.h>
 
 using namespace tessera;
 

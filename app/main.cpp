@@ -9,15 +9,13 @@
 #include <string>
 #include <vector>
 
-#include <OpenEXR/ImfThreading.h>
+#include <tessera/gltf.h>
+#include <tessera/output.h>
+#include <tessera/renderer.h>
+#include <tessera/stats.h>
 
 #include "app/cli_options.h"
-#include "core/atomic_file.h"
-#include "core/frame_output.h"
-#include "core/gltf_loader.h"
-#include "core/render.h"
-#include "core/resource_budget.h"
-#include "core/stats_json.h"
+#include "app/progress.h"
 
 namespace {
 
@@ -27,8 +25,18 @@ double msSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// The library's messages name no flag; the CLI adds the one that helps.
+std::string flagHint(const tessera::Error& e) {
+  if (e.kind == tessera::ErrorKind::Resource &&
+      e.message.find("memory budget") != std::string::npos)
+    return " (set it with --memory-budget MB)";
+  if (e.message.find("outside the scene's folder") != std::string::npos)
+    return " (allow it with --allow-path DIR)";
+  return {};
+}
+
 int fail(const tessera::Error& e) {
-  std::fprintf(stderr, "tessera: %s\n", e.message.c_str());
+  std::fprintf(stderr, "tessera: %s%s\n", e.message.c_str(), flagHint(e).c_str());
   return static_cast<int>(e.kind);
 }
 
@@ -53,18 +61,15 @@ int runRender(const tessera::cli::RenderOptions& options) {
   const auto t_total = Clock::now();
   StageTimings timings;
 
-  // AtomicFile::create makes (and its destructor removes) the temporary file
-  // the real write will use: the same checks, nothing left behind.
   for (const std::filesystem::path& out : outputPaths(options)) {
-    Expected<AtomicFile> probe = AtomicFile::create(out);
-    if (!probe) return fail(probe.error());
+    if (Status s = checkOutputPath(out); !s) return fail(s.error());
   }
 
   auto t0 = Clock::now();
   LoadOptions load_options;
   load_options.scene_index = options.scene_index;
   load_options.allowed_paths = options.allow_paths;
-  load_options.memory_budget = options.memory_budget;
+  load_options.memory_budget = options.settings.memory_budget;
   Expected<LoadedScene> loaded = loadGltf(options.scene, load_options);
   if (!loaded) return fail(loaded.error());
   timings.load = msSince(t0);
@@ -81,21 +86,17 @@ int runRender(const tessera::cli::RenderOptions& options) {
   }
 
   Progress progress(!options.quiet);
-  RenderSettings settings = options.settings;
-  settings.progress = &progress;
-  if (Status s = checkFrameBudget(loaded->scene, settings, options.memory_budget,
-                                  options.scene.string());
+  Renderer renderer(options.settings.threads);
+  Frame frame_storage;
+  Frame* const frame = &frame_storage;
+  if (Status s = renderer.render(loaded->scene, options.settings, *frame, {&progress, nullptr});
       !s)
-    return fail(s.error());
-  Expected<Frame> frame = render(loaded->scene, settings);
-  if (!frame) return fail(frame.error());
+    return fail(makeError(s.error().kind, options.scene.string() + ": " + s.error().message));
   if (!options.quiet) {
     for (const std::string& w : frame->warnings)
       std::fprintf(stderr, "warning: %s: %s\n", options.scene.string().c_str(), w.c_str());
   }
 
-  // OpenEXR compresses lines on its own threads; give it the same count.
-  Imf::setGlobalThreadCount(frame->stats.threads);
   t0 = Clock::now();
   const bool several = frame->images.size() > 1;
   for (const VariantImage& vi : frame->images) {

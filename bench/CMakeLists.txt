@@ -1,6 +1,6 @@
 # The G-buffer pass alone on three loads (tiny, typical, overdraw).
 add_executable(tessera_bench_gbuffer bench_gbuffer.cpp)
-target_link_libraries(tessera_bench_gbuffer PRIVATE tessera::tessera benchmark::benchmark TBB::tbb
+target_link_libraries(tessera_bench_gbuffer PRIVATE tessera::tessera tessera_lighting benchmark::benchmark TBB::tbb
                       tessera_warnings)
 
 # The many-light benchmark and the FMA peak it reports efficiency against;
@@ -11,6 +11,6 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(fma_peak_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   set_source_files_properties(fma_peak_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mfma")
 endif()
-target_include_directories(tessera_bench_lighting PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(tessera_bench_lighting PRIVATE tessera::tessera benchmark::benchmark TBB::tbb
+
+target_link_libraries(tessera_bench_lighting PRIVATE tessera::tessera tessera_lighting benchmark::benchmark TBB::tbb
                       tessera_warnings)

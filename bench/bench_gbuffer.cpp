@@ -42,10 +42,10 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <tbb/task_arena.h>
 
-#include "core/frame_camera.h"
+#include <tessera/frame_camera.h>
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
-#include "bench/many_lights_scene.h"
+#include "many_lights_scene.h"
 
 namespace tessera {
 namespace {

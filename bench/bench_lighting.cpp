@@ -24,11 +24,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "bench/fma_peak.h"
-#include "bench/many_lights_scene.h"
+#include "fma_peak.h"
+#include "many_lights_scene.h"
 #include "core/denormals.h"
-#include "core/frame_camera.h"
-#include "core/frame_output.h"
+#include <tessera/frame_camera.h>
+#include <tessera/output.h>
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
 #include "lighting/lighting_pass.h"

@@ -1,4 +1,4 @@
-#include "bench/fma_peak.h"
+#include "fma_peak.h"
 
 #include <atomic>
 #include <chrono>

@@ -8,7 +8,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "core/scene.h"
+#include <tessera/scene.h>
 
 namespace tessera::bench {
 

@@ -1,19 +1,9 @@
-target_sources(tessera PRIVATE
-  atomic_file.cpp
+# The base: SIMD wrappers, CPU features, checks, plane storage, memory budget.
+tessera_layer(core)
+target_sources(tessera_core PRIVATE
   cpu_features.cpp
-  exr_output.cpp
-  frame_camera.cpp
-  frame_output.cpp
-  gltf_loader.cpp
-  image_decode.cpp
-  mesh_normals.cpp
-  path_policy.cpp
+  memory_budget.cpp
+  memory_budget.cpp
   plane.cpp
-  png_output.cpp
-  progress.cpp
-  render.cpp
-  resource_budget.cpp
-  stats_json.cpp
-  texture.cpp
-  texture_tangents.cpp
 )
+target_link_libraries(tessera_core PUBLIC TBB::tbb Threads::Threads)

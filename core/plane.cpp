@@ -1,4 +1,4 @@
-#include "core/plane.h"
+#include <tessera/plane.h>
 
 #include <sys/mman.h>
 

@@ -5,7 +5,7 @@
 // every coordinate the fixed-point setup sees.
 #pragma once
 
-#include "core/math.h"
+#include <tessera/math.h>
 
 namespace tessera::raster {
 

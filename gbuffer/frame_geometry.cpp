@@ -6,7 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 
 namespace tessera {
 

@@ -10,12 +10,12 @@
 #include <memory>
 #include <vector>
 
-#include "core/error.h"
-#include "core/frame_camera.h"
-#include "core/material.h"
-#include "core/math.h"
-#include "core/scene.h"
-#include "core/texture.h"
+#include <tessera/error.h>
+#include <tessera/frame_camera.h>
+#include <tessera/material.h>
+#include <tessera/math.h>
+#include <tessera/scene.h>
+#include "scene/texture_sampling.h"
 
 namespace tessera {
 

@@ -1,4 +1,4 @@
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 
 namespace tessera {
 

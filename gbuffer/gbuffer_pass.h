@@ -5,10 +5,10 @@
 
 #include <cstdint>
 
-#include "core/frame_camera.h"
+#include <tessera/frame_camera.h>
 #include "gbuffer/bin.h"
 #include "gbuffer/frame_geometry.h"
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 #include "gbuffer/raster_kernel.h"
 
 namespace tessera {

@@ -6,7 +6,7 @@
 #pragma once
 
 #include "gbuffer/bin.h"
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 #include "gbuffer/raster_kernel.h"
 
 namespace tessera {

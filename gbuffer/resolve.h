@@ -19,9 +19,9 @@
 // the one its depth has.
 #pragma once
 
-#include "core/frame_camera.h"
+#include <tessera/frame_camera.h>
 #include "gbuffer/frame_geometry.h"
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 #include "gbuffer/raster_tile.h"
 
 namespace tessera::raster {

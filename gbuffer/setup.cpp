@@ -4,7 +4,7 @@
 #include <cmath>
 #include <utility>
 
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 #include "gbuffer/limits.h"
 
 namespace tessera::raster {

@@ -13,7 +13,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "core/math.h"
+#include <tessera/math.h>
 #include "gbuffer/limits.h"
 
 namespace tessera::raster {

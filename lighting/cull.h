@@ -20,18 +20,14 @@
 #include <string_view>
 #include <vector>
 
-#include "core/frame_camera.h"
+#include <tessera/frame_camera.h>
+#include <tessera/shading.h>
 #include "lighting/cull_kernels.h"
 #include "lighting/kernel_isa.h"
 #include "lighting/light_terms.h"
 #include "lighting/tile_bounds.h"
 
 namespace tessera {
-
-enum class CullingMode { None, Tiles, Clusters };
-
-std::string_view cullingName(CullingMode mode);
-std::optional<CullingMode> parseCulling(std::string_view name);
 
 struct TileLightLists {
   // tiles + 1 entries: the lights of tile t are lights[offsets[t] .. offsets[t+1]).

@@ -4,12 +4,12 @@
 // back face). Only primitives that are visible are lit.
 #pragma once
 
-#include "core/frame_camera.h"
-#include "core/image.h"
+#include <tessera/frame_camera.h>
+#include <tessera/image.h>
 #include "gbuffer/frame_geometry.h"
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 #include "lighting/light_terms.h"
-#include "lighting/shading_settings.h"
+#include <tessera/shading.h>
 
 namespace tessera {
 

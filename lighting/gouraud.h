@@ -4,10 +4,10 @@
 // interpolates these colours perspective-correctly.
 #pragma once
 
-#include "core/frame_camera.h"
+#include <tessera/frame_camera.h>
 #include "gbuffer/frame_geometry.h"
 #include "lighting/light_terms.h"
-#include "lighting/shading_settings.h"
+#include <tessera/shading.h>
 
 namespace tessera {
 

@@ -6,9 +6,9 @@
 
 #include <vector>
 
-#include "core/light.h"
-#include "core/math.h"
-#include "lighting/shading_settings.h"
+#include <tessera/light.h>
+#include <tessera/math.h>
+#include <tessera/shading.h>
 
 namespace tessera {
 

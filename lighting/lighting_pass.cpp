@@ -8,6 +8,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/check.h"
 #include "core/denormals.h"
 #include "lighting/light_soa.h"
 #include "lighting/shade_point.h"
@@ -176,37 +177,54 @@ uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const Light
 
 }  // namespace
 
-LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const LightSet& lights,
-                           const ShadingSettings& settings, const LightingOptions& options,
-                           RgbaImage& out, Plane<float>* light_count) {
+LightingStats LightingPass::prepare(const GBuffer& gb, const FrameCamera& camera,
+                                   const LightSet& lights, const LightingOptions& options) {
+  gbuffer_ = &gb;
+  camera_ = &camera;
+  lights_ = &lights;
+  options_ = options;
+  grid_ = LightingTileGrid(gb.width, gb.height, std::clamp(options.tile_size, 4, 32));
+  LightingStats stats;
+  auto t0 = Clock::now();
+  // Without culling no list reads the bounds; only clusters read slice masks.
+  if (options.culling == CullingMode::None) {
+    bounds_.clear();
+  } else {
+    bounds_ = computeTileDepthBounds(gb, grid_, options.isa,
+                                     options.culling == CullingMode::Clusters);
+  }
+  stats.bounds_ms = msSince(t0);
+
+  t0 = Clock::now();
+  lists_ = buildTileLightLists(lights, camera, grid_, bounds_, options.culling, options.isa);
+  stats.cull_ms = msSince(t0);
+  soa_ = makeLightSoA(lights);
+  return stats;
+}
+
+LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, RgbaImage& out,
+                                  Plane<float>* light_count) const {
+  TESSERA_CHECK(gbuffer_ != nullptr);
+  const GBuffer& gb = *gbuffer_;
+  const FrameCamera& camera = *camera_;
+  const LightSet& lights = *lights_;
+  const LightingOptions& options = options_;
+  const LightingTileGrid& grid = grid_;
+  const TileLightLists& lists = lists_;
+  const LightSoA& soa = soa_;
   LightingStats stats;
   // Every pixel is written below (background included): no clearing pass.
   out.resizeUninitialized(gb.width, gb.height);
   if (light_count) light_count->resizeUninitialized(gb.pixelCount());
-  const LightingTileGrid grid(gb.width, gb.height, std::clamp(options.tile_size, 4, 32));
 
   auto t0 = Clock::now();
-  // Without culling no list reads the bounds; only clusters read slice masks.
-  const std::vector<TileDepthBounds> bounds =
-      options.culling == CullingMode::None
-          ? std::vector<TileDepthBounds>{}
-          : computeTileDepthBounds(gb, grid, options.isa, options.culling == CullingMode::Clusters);
-  stats.bounds_ms = msSince(t0);
-
-  t0 = Clock::now();
-  const TileLightLists lists =
-      buildTileLightLists(lights, camera, grid, bounds, options.culling, options.isa);
-  stats.cull_ms = msSince(t0);
-
-  t0 = Clock::now();
-  const LightSoA soa = makeLightSoA(lights);
   std::atomic<uint64_t> evaluations{0}, covered{0};
   tbb::parallel_for(0, grid.count(), [&](int tile) {
     const int x0 = (tile % grid.tiles_x) * grid.tile, y0 = (tile / grid.tiles_x) * grid.tile;
     const int x1 = std::min(gb.width, x0 + grid.tile), y1 = std::min(gb.height, y0 + grid.tile);
     const uint32_t* ids = lists.begin(tile);
     const size_t count = lists.count(tile);
-    if (!options.toon && options.path == LightingPath::Simd) {
+    if (!toon && options.path == LightingPath::Simd) {
       const ScopedFlushDenormals no_denormals;  // core/denormals.h: 2x in the kernel
       const uint64_t tile_covered = shadeTileSimd(gb, camera, lights, soa, settings, options, x0,
                                                   y0, x1, y1, ids, count, tileScratch(), out,
@@ -226,7 +244,7 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
         }
         ++tile_covered;
         if (light_count) (*light_count)[p] = float(count);
-        if (options.toon) {
+        if (toon) {
           writePixel(out, p, shadePointToon(surfaceAt(gb, camera, p), lights, ids, count, settings));
         } else {
           writePixel(out, p, shadePoint(surfaceAt(gb, camera, p), lights, ids, count, settings));
@@ -239,6 +257,17 @@ LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const L
   stats.shade_ms = msSince(t0);
   stats.light_pixel_evaluations = evaluations.load();
   stats.covered_pixels = covered.load();
+  return stats;
+}
+
+LightingStats shadeGBuffer(const GBuffer& gb, const FrameCamera& camera, const LightSet& lights,
+                           const ShadingSettings& settings, const LightingOptions& options,
+                           RgbaImage& out, Plane<float>* light_count) {
+  LightingPass pass;
+  const LightingStats prepared = pass.prepare(gb, camera, lights, options);
+  LightingStats stats = pass.shade(settings, false, out, light_count);
+  stats.bounds_ms = prepared.bounds_ms;
+  stats.cull_ms = prepared.cull_ms;
   return stats;
 }
 

@@ -4,17 +4,19 @@
 //   buildTileLightLists    (lighting/cull.h)
 //   shade each tile         the SIMD kernel (lighting/shade_tile.h), or the
 //                           exact scalar reference (lighting/shade_point.h)
-// Toon lighting (quantized factors) runs on the scalar path over the same
-// light lists; its outlines are a post pass (lighting/toon_outline.h).
+// Steps 1 and 2 run once per frame (LightingPass::prepare) and every lit
+// variant (Phong, toon) is shaded from the same lists; toon's outlines are
+// a post pass (lighting/toon_outline.h).
 #pragma once
 
-#include "core/frame_camera.h"
-#include "core/image.h"
-#include "gbuffer/gbuffer.h"
+#include <tessera/frame_camera.h>
+#include <tessera/image.h>
+#include <tessera/gbuffer.h>
 #include "lighting/cull.h"
+#include "lighting/light_soa.h"
 #include "lighting/light_terms.h"
 #include "lighting/shade_tile.h"
-#include "lighting/shading_settings.h"
+#include <tessera/shading.h>
 
 namespace tessera {
 
@@ -28,7 +30,6 @@ struct LightingOptions {
   int tile_size = 16;  // 4..32 pixels
   LightingPath path = LightingPath::Simd;
   KernelIsa isa = bestKernelIsa();
-  bool toon = false;
 };
 
 struct LightingStats {
@@ -40,8 +41,34 @@ struct LightingStats {
   }
 };
 
-// Writes the lit image (A = 1 on covered pixels) and, when light_count is
-// given, the number of lights evaluated at each pixel (0 on background).
+// The pass as an object that keeps its per-frame arrays (tile bounds, light
+// lists, the lights in SIMD layout) from frame to frame. prepare() runs
+// steps 1 and 2 once per frame; shade() runs step 3 for each lit variant
+// over the same lists. The G-buffer, camera and lights given to prepare()
+// must stay alive and unchanged until the last shade().
+class LightingPass {
+ public:
+  // Tile depth bounds and light lists; fills bounds_ms and cull_ms.
+  LightingStats prepare(const GBuffer& gbuffer, const FrameCamera& camera, const LightSet& lights,
+                        const LightingOptions& options);
+  // Writes the lit image (A = 1 on covered pixels) and, when light_count is
+  // given, the number of lights evaluated at each pixel (0 on background).
+  // toon: SHADING.md's quantized diffuse and specular factors.
+  LightingStats shade(const ShadingSettings& settings, bool toon, RgbaImage& out,
+                      Plane<float>* light_count = nullptr) const;
+
+ private:
+  const GBuffer* gbuffer_ = nullptr;
+  const FrameCamera* camera_ = nullptr;
+  const LightSet* lights_ = nullptr;
+  LightingOptions options_;
+  LightingTileGrid grid_;
+  std::vector<TileDepthBounds> bounds_;
+  TileLightLists lists_;
+  LightSoA soa_;
+};
+
+// One frame with a fresh pass: prepare, then shade (not toon).
 LightingStats shadeGBuffer(const GBuffer& gbuffer, const FrameCamera& camera,
                            const LightSet& lights, const ShadingSettings& settings,
                            const LightingOptions& options, RgbaImage& out,

@@ -5,9 +5,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/math.h"
+#include <tessera/math.h>
 #include "lighting/light_terms.h"
-#include "lighting/shading_settings.h"
+#include <tessera/shading.h>
 
 namespace tessera {
 

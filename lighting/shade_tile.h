@@ -15,7 +15,7 @@
 
 #include "lighting/kernel_isa.h"
 #include "lighting/light_soa.h"
-#include "lighting/shading_settings.h"
+#include <tessera/shading.h>
 
 namespace tessera {
 

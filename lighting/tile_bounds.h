@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 #include "lighting/kernel_isa.h"
 
 namespace tessera {

@@ -5,9 +5,9 @@
 // jump is drawn, so a line is outline_width pixels wide.
 #pragma once
 
-#include "core/image.h"
-#include "gbuffer/gbuffer.h"
-#include "lighting/shading_settings.h"
+#include <tessera/image.h>
+#include <tessera/gbuffer.h>
+#include <tessera/shading.h>
 
 namespace tessera {
 

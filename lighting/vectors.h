@@ -6,7 +6,7 @@
 #include <functional>
 #include <optional>
 
-#include "core/math.h"
+#include <tessera/math.h>
 
 namespace tessera {
 

@@ -21,7 +21,8 @@ add_executable(tessera_tests
   test_textures.cpp
   test_tile_bounds.cpp
 )
-target_link_libraries(tessera_tests PRIVATE tessera::tessera GTest::gtest GTest::gtest_main
+target_link_libraries(tessera_tests PRIVATE tessera::tessera tessera_core tessera_scene tessera_gbuffer tessera_lighting tessera_render tessera_output
+                      GTest::gtest GTest::gtest_main
                       OpenEXR::OpenEXR PNG::PNG nlohmann_json::nlohmann_json tessera_warnings)
 target_compile_definitions(tessera_tests PRIVATE
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

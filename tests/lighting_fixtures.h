@@ -4,8 +4,8 @@
 
 #include <random>
 
-#include "core/frame_camera.h"
-#include "core/scene.h"
+#include <tessera/frame_camera.h>
+#include <tessera/scene.h>
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
 #include "lighting/light_terms.h"

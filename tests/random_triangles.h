@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <random>
 
-#include "core/material.h"
-#include "core/math.h"
-#include "core/scene.h"
+#include <tessera/material.h>
+#include <tessera/math.h>
+#include <tessera/scene.h>
 
 namespace tessera {
 

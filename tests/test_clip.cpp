@@ -12,14 +12,14 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
-#include "core/camera.h"
-#include "core/frame_camera.h"
-#include "core/material.h"
-#include "core/math.h"
-#include "core/render.h"
-#include "core/scene.h"
+#include <tessera/camera.h>
+#include <tessera/frame_camera.h>
+#include <tessera/material.h>
+#include <tessera/math.h>
+#include <tessera/renderer.h>
+#include <tessera/scene.h>
 #include "gbuffer/clip.h"
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 #include "gbuffer/limits.h"
 #include "gbuffer/raster_tile.h"
 #include "gbuffer/setup.h"

@@ -2,8 +2,8 @@
 // (assets/make_default_scene.py) prints, and renders lit.
 #include <gtest/gtest.h>
 
-#include "core/gltf_loader.h"
-#include "core/render.h"
+#include <tessera/gltf.h>
+#include <tessera/renderer.h>
 
 namespace tessera {
 namespace {

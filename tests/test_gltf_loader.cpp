@@ -14,11 +14,11 @@
 
 #include <gtest/gtest.h>
 
-#include "core/gltf_loader.h"
-#include "core/path_policy.h"
-#include "core/resource_budget.h"
-#include "gbuffer/gbuffer.h"
-#include "core/scene.h"
+#include <tessera/gltf.h>
+#include "scene/path_policy.h"
+#include "render/frame_budget.h"
+#include <tessera/gbuffer.h>
+#include <tessera/scene.h>
 
 #include "base64.h"
 

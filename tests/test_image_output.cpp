@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "core/atomic_file.h"
-#include "core/image_output.h"
+#include "output/atomic_file.h"
+#include <tessera/image_output.h>
 
 namespace tessera {
 namespace {

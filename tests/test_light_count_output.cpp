@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
-#include "core/frame_output.h"
-#include "core/render.h"
+#include <tessera/output.h>
+#include <tessera/renderer.h>
 #include "lighting_fixtures.h"
 
 namespace fs = std::filesystem;

@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "core/light.h"
-#include "core/math.h"
+#include <tessera/light.h>
+#include <tessera/math.h>
 #include "lighting/light_terms.h"
 #include "lighting/shade_point.h"
-#include "lighting/shading_settings.h"
+#include <tessera/shading.h>
 #include "lighting/vectors.h"
 
 namespace tessera {

@@ -11,12 +11,12 @@
 
 #include <gtest/gtest.h>
 
-#include "core/camera.h"
-#include "core/material.h"
-#include "core/math.h"
-#include "core/render.h"
-#include "core/scene.h"
-#include "gbuffer/gbuffer.h"
+#include <tessera/camera.h>
+#include <tessera/material.h>
+#include <tessera/math.h>
+#include <tessera/renderer.h>
+#include <tessera/scene.h>
+#include <tessera/gbuffer.h>
 #include "random_triangles.h"
 
 namespace tessera {

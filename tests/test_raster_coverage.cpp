@@ -14,16 +14,16 @@
 
 #include <gtest/gtest.h>
 
-#include "core/camera.h"
-#include "core/frame_camera.h"
-#include "core/material.h"
-#include "core/math.h"
-#include "core/render.h"
-#include "core/scene.h"
+#include <tessera/camera.h>
+#include <tessera/frame_camera.h>
+#include <tessera/material.h>
+#include <tessera/math.h>
+#include <tessera/renderer.h>
+#include <tessera/scene.h>
 #include "gbuffer/bin.h"
 #include "gbuffer/clip.h"
 #include "gbuffer/frame_geometry.h"
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 #include "gbuffer/gbuffer_pass.h"
 #include "gbuffer/limits.h"
 #include "gbuffer/raster_tile.h"

@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "gbuffer/gbuffer.h"
+#include <tessera/gbuffer.h>
 #include "gbuffer/limits.h"
 #include "gbuffer/raster_kernel.h"
 #include "gbuffer/raster_tile.h"

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/render.h"
-#include "core/scene.h"
+#include <tessera/renderer.h>
+#include <tessera/scene.h>
 
 namespace tessera {
 namespace {

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "core/gltf_loader.h"
-#include "core/render.h"
+#include <tessera/gltf.h>
+#include <tessera/renderer.h>
 
 namespace tessera {
 namespace {

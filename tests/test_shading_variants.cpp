@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/render.h"
+#include <tessera/renderer.h>
 #include "lighting/light_terms.h"
 #include "lighting/shade_point.h"
 #include "lighting_fixtures.h"

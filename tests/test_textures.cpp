@@ -33,9 +33,9 @@
 #pragma GCC diagnostic pop
 #endif
 
-#include "core/gltf_loader.h"
-#include "core/render.h"
-#include "core/texture.h"
+#include <tessera/gltf.h>
+#include <tessera/renderer.h>
+#include "scene/texture_sampling.h"
 #include "base64.h"
 
 namespace tessera {

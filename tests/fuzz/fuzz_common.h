@@ -8,9 +8,9 @@
 #include <string>
 #include <unistd.h>
 
-#include "core/gltf_loader.h"
-#include "core/render.h"
-#include "core/resource_budget.h"
+#include <tessera/gltf.h>
+#include <tessera/renderer.h>
+#include "render/frame_budget.h"
 
 namespace tessera::fuzz {
 

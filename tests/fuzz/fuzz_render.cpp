@@ -10,7 +10,7 @@
 #include <cstdint>
 #include <limits>
 
-#include "core/render.h"
+#include <tessera/renderer.h>
 
 namespace {
 

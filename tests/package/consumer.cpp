@@ -1,5 +1,5 @@
 // Renders a triangle through the installed headers and library.
-#include "core/render.h"
+#include <tessera/renderer.h>
 
 int main() {
   tessera::Scene scene;

@@ -1,0 +1,55 @@
+// A rendered frame to files: the EXR (beauty R,G,B,A plus the AOVs asked
+// for) and the PNG display image.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <tessera/error.h>
+#include <tessera/image.h>
+#include <tessera/math.h>
+#include <tessera/gbuffer.h>
+
+namespace tessera {
+
+// EXR channel groups besides the beauty:
+//   Depth    Z                 view-space depth (-z_view), +inf on background
+//   Normal   N.X N.Y N.Z       world-space shading normal
+//   Position P.X P.Y P.Z       world-space position
+//   Albedo   albedo.R/G/B      kd
+//   LightCount lightcount.Y    lights evaluated per pixel (Frame::light_count)
+enum class Aov { Depth, Normal, Position, Albedo, LightCount };
+
+// z, normal, position, albedo, lightcount
+std::optional<Aov> parseAov(std::string_view name);
+
+// light_count is needed (non-empty) when aovs holds Aov::LightCount.
+Status writeFrameExr(const std::filesystem::path& path, const RgbaImage& beauty,
+                     const GBuffer& gbuffer, const std::vector<Aov>& aovs,
+                     const Plane<float>* light_count = nullptr);
+
+// The light-count heat map every tiled-shading paper shows: black where
+// nothing is drawn, then dark blue (1 light) through green and yellow to red
+// at `max_count` (0: the frame's maximum) and beyond.
+Status writeHeatmapPng(const std::filesystem::path& path, const GBuffer& gbuffer,
+                       const Plane<float>& light_count, float max_count = 0.0f);
+
+// The heat map's colour for t in [0, 1], display (sRGB) values in [0, 1].
+Vec3 heatmapColour(float t);
+
+// Checks that `path` could be written, by making (and removing) the
+// temporary file a write to it would use: a missing or read-only folder is
+// an output error before the render, not after it.
+Status checkOutputPath(const std::filesystem::path& path);
+
+// The --stats JSON (<tessera/stats.h>'s statsJson), all-or-nothing like
+// every output file.
+Status writeStatsJson(const std::filesystem::path& path, const std::string& json);
+
+Status writeFramePng(const std::filesystem::path& path, const RgbaImage& beauty,
+                     float exposure);
+
+}  // namespace tessera

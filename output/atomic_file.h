@@ -1,0 +1,58 @@
+// Writing an output file all-or-nothing.
+//
+// AtomicFile creates a uniquely named temporary file next to the target
+// (same folder, so rename(2) cannot cross file systems), hands it to a
+// writer as a path or a FILE*, and on commit() flushes, fsyncs and renames
+// it over the target. If commit() is never reached or fails, the temporary
+// file is removed and an existing target is left as it was. Every failure
+// is an ErrorKind::Output error "<target>: <problem>".
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <string_view>
+
+#include <tessera/error.h>
+
+namespace tessera {
+
+class AtomicFile {
+ public:
+  // Creates ".<name>.tmp-XXXXXX" in the target's folder, open for binary
+  // writing. Fails if the folder is missing or unwritable, or if the target
+  // exists and is not a regular file. A target that is a symbolic link is
+  // resolved, so the file it points to is replaced rather than the link.
+  static Expected<AtomicFile> create(const std::filesystem::path& target);
+
+  AtomicFile(AtomicFile&& other) noexcept;
+  AtomicFile& operator=(AtomicFile&& other) noexcept;
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile();  // removes the temporary file unless committed
+
+  const std::filesystem::path& target() const { return target_; }
+  const std::filesystem::path& tempPath() const { return temp_; }  // empty once done
+
+  // The open temporary file; the caller writes and seeks but never closes
+  // it. Null once commit() was called.
+  std::FILE* stream() { return stream_; }
+
+  // Flushes, fsyncs, closes and renames into place. Call at most once;
+  // after a failure the temporary file is already gone.
+  Status commit();
+
+  // An Output error "<target>: <problem>", for a writer's own failures.
+  Error error(std::string_view problem) const;
+
+ private:
+  AtomicFile(std::filesystem::path target, std::filesystem::path destination,
+             std::filesystem::path temp, std::FILE* stream);
+  void discard();  // closes and removes the temporary file
+
+  std::filesystem::path target_;       // as the caller named it, for messages
+  std::filesystem::path destination_;  // target_ with a final symlink resolved
+  std::filesystem::path temp_;
+  std::FILE* stream_ = nullptr;
+};
+
+}  // namespace tessera

@@ -1,0 +1,355 @@
+#include <tessera/renderer.h>
+
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <tbb/task_arena.h>
+
+#include "core/stopwatch.h"
+#include "render/frame_budget.h"
+#include "gbuffer/frame_geometry.h"
+#include "gbuffer/gbuffer_pass.h"
+#include "lighting/flat_pass.h"
+#include "lighting/gouraud.h"
+#include "lighting/light_terms.h"
+#include "lighting/lighting_pass.h"
+#include "lighting/toon_outline.h"
+
+namespace tessera {
+namespace {
+
+bool contains(const std::vector<ShadingVariant>& vs, ShadingVariant v) {
+  for (ShadingVariant x : vs) {
+    if (x == v) return true;
+  }
+  return false;
+}
+
+Error sceneError(const std::string& what) {
+  return makeError(ErrorKind::Scene, "scene: " + what);
+}
+
+int defaultThreads() { return int(std::max(1u, std::thread::hardware_concurrency())); }
+
+Status validateSettings(const RenderSettings& s) {
+  if (s.threads < 0 || s.threads > 1024)
+    return makeError(ErrorKind::Usage, "threads must be between 0 and 1024, got " +
+                                           std::to_string(s.threads));
+  if (s.tile_size < 8 || s.tile_size > 1024)
+    return makeError(ErrorKind::Usage, "tile size must be between 8 and 1024, got " +
+                                           std::to_string(s.tile_size));
+  if (s.variants.empty()) return makeError(ErrorKind::Usage, "no shading variant requested");
+  if (!(s.shading.blinn_scale > 0.0f) || !std::isfinite(s.shading.blinn_scale))
+    return makeError(ErrorKind::Usage, "blinn scale must be a positive number");
+  if (s.shading.toon.bands < 1 || s.shading.toon.bands > 256)
+    return makeError(ErrorKind::Usage, "toon bands must be between 1 and 256");
+  if (s.shading.toon.outline_width < 0 || s.shading.toon.outline_width > 64)
+    return makeError(ErrorKind::Usage, "outline width must be between 0 and 64");
+  if (s.lighting_tile < 4 || s.lighting_tile > 32)
+    return makeError(ErrorKind::Usage, "lighting tile size must be between 4 and 32, got " +
+                                           std::to_string(s.lighting_tile));
+  return {};
+}
+
+// SCENES.md: a scene with no lights and no ambient gets a scene ambient of
+// 0.1 and a distant light from over the viewer's shoulder.
+void addDefaultLights(std::vector<Light>& lights, Vec3& ambient, const FrameCamera& camera) {
+  ambient = Vec3(0.1f);
+  Light l;
+  l.name = "default";
+  l.type = LightType::Distant;
+  l.ambient = Vec3(0.0f);
+  l.diffuse = l.specular = Vec3(1.0f);
+  l.direction = glm::normalize(camera.forward - 0.5f * camera.up + 0.25f * camera.right);
+  lights.push_back(l);
+}
+
+// SCENES.md's framing with RenderSettings' overrides: yfov (the distance
+// keeps the bounding sphere in view), eye and target; the clip planes follow
+// the eye's distance to the centre as the framing's do.
+Camera framedCamera(const Bounds& bounds, const RenderSettings& s) {
+  Camera c = defaultCamera(bounds);
+  if (!s.fov && !s.look_from && !s.look_at) return c;
+  Vec3 centre(0.0f);
+  float r = 1.0f;
+  if (!bounds.empty()) {
+    centre = 0.5f * (bounds.lo + bounds.hi);
+    r = std::max(0.5f * glm::length(bounds.hi - bounds.lo), 1e-6f);
+  }
+  if (s.fov) c.yfov = *s.fov;
+  const Vec3 target = s.look_at.value_or(centre);
+  const Vec3 eye = s.look_from.value_or(target + Vec3(0.0f, 0.0f, r / std::sin(0.5f * c.yfov)));
+  Vec3 forward = target - eye;
+  if (!(glm::length(forward) > 0.0f)) forward = Vec3(0.0f, 0.0f, -1.0f);
+  forward = glm::normalize(forward);
+  // World +Y is up unless the view is along it.
+  const Vec3 up_hint = std::fabs(forward.y) > 0.999f ? Vec3(0.0f, 0.0f, -1.0f) : Vec3(0, 1, 0);
+  const Vec3 right = glm::normalize(glm::cross(forward, up_hint));
+  const Vec3 up = glm::cross(right, forward);
+  c.camera_to_world = Mat4(Vec4(right, 0.0f), Vec4(up, 0.0f), Vec4(-forward, 0.0f), Vec4(eye, 1.0f));
+  const float dist = glm::length(centre - eye);
+  c.znear = std::max((dist - r) / 2.0f, std::max(dist, r) * 1e-4f);
+  c.zfar = 1.5f * (dist + r);
+  return c;
+}
+
+// Stage boundaries for the progress listener; none when there is none.
+class StageScope {
+ public:
+  StageScope(ProgressListener* progress, std::string_view stage) : progress_(progress) {
+    if (progress_) progress_->begin(stage, 1);
+  }
+  ~StageScope() {
+    if (progress_) progress_->end();
+  }
+  StageScope(const StageScope&) = delete;
+  StageScope& operator=(const StageScope&) = delete;
+
+ private:
+  ProgressListener* progress_;
+};
+
+Error cancelledError() { return makeError(ErrorKind::Cancelled, "render cancelled"); }
+
+}  // namespace
+
+const RgbaImage* Frame::image(ShadingVariant v) const {
+  for (const VariantImage& vi : images) {
+    if (vi.variant == v) return &vi.image;
+  }
+  return nullptr;
+}
+
+Status validateScene(const Scene& scene) {
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    const Mesh& mesh = scene.meshes[m];
+    const std::string where = "meshes[" + std::to_string(m) + "]";
+    if (mesh.normals.size() != mesh.positions.size())
+      return sceneError(where + " has " + std::to_string(mesh.normals.size()) + " normals for " +
+                        std::to_string(mesh.positions.size()) + " positions");
+    if (mesh.indices.size() % 3 != 0)
+      return sceneError(where + " index count is not a multiple of 3");
+    if (mesh.material >= scene.materials.size())
+      return sceneError(where + " material " + std::to_string(mesh.material) + " out of range");
+    for (uint32_t i : mesh.indices) {
+      if (i >= mesh.positions.size())
+        return sceneError(where + " index " + std::to_string(i) + " past the vertex count " +
+                          std::to_string(mesh.positions.size()));
+    }
+  }
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    if (scene.instances[i].mesh >= scene.meshes.size())
+      return sceneError("instances[" + std::to_string(i) + "] mesh out of range");
+  }
+  for (size_t i = 0; i < scene.lights.size(); ++i) {
+    const Light& l = scene.lights[i];
+    const std::string where = "lights[" + std::to_string(i) + "]";
+    if (!isFinite(l.ambient) || !isFinite(l.diffuse) || !isFinite(l.specular) ||
+        !isFinite(l.position) || !isFinite(l.direction) || !isFinite(l.attenuation))
+      return sceneError(where + " has a non-finite value");
+    if (!(l.range > 0.0f)) return sceneError(where + " range must be positive");
+    if (l.attenuation.x < 0 || l.attenuation.y < 0 || l.attenuation.z < 0 ||
+        l.attenuation == Vec3(0.0f))
+      return sceneError(where + " attenuation must be non-negative and not all zero");
+  }
+  if (!isFinite(scene.ambient)) return sceneError("ambient is not finite");
+  return {};
+}
+
+// Everything a frame needs besides the Frame itself, kept from frame to
+// frame: the arena, the vertex stage's arrays, the bins and the lighting
+// pass's tiles. Each is reshaped, not reallocated, when the frame's sizes
+// stay within what it already holds.
+struct Renderer::State {
+  int default_threads = 0;
+  int arena_threads = 0;
+  std::unique_ptr<tbb::task_arena> arena;
+  FrameGeometry geometry;
+  GBufferPass gbuffer_pass;
+  LightingPass lighting_pass;
+  std::vector<Light> lights;  // the scene's, or the default rig
+
+  tbb::task_arena& arenaFor(int threads) {
+    if (!arena || arena_threads != threads) {
+      arena = std::make_unique<tbb::task_arena>(threads);
+      arena_threads = threads;
+    }
+    return *arena;
+  }
+};
+
+Renderer::Renderer(int threads) : state_(std::make_unique<State>()) {
+  state_->default_threads = threads > 0 ? threads : defaultThreads();
+}
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+int Renderer::threads() const { return state_->default_threads; }
+
+Status Renderer::render(const Scene& scene, const RenderSettings& settings, Frame& frame,
+                        const RenderControl& control) {
+  if (Status s = validateSettings(settings); !s) return s;
+  if (Status s = validateScene(scene); !s) return s;
+  if (Status s = checkFrameBudget(scene, settings, "frame"); !s) return s;
+
+  frame.warnings.clear();
+  frame.stats = RenderStats{};
+  Camera camera;
+  if (scene.camera && !settings.default_camera) {
+    camera = *scene.camera;
+    if (settings.fov || settings.look_from || settings.look_at)
+      frame.warnings.push_back(
+          "the field of view and look-from/look-at apply to the default camera; the scene's "
+          "camera is used (choose the default camera to frame the scene)");
+  } else {
+    if (settings.fov && !(*settings.fov > 0.0f && *settings.fov < kPi))
+      return makeError(ErrorKind::Usage, "field of view must be between 0 and 180 degrees");
+    camera = framedCamera(sceneBounds(scene), settings);
+  }
+  Expected<ImageSize> size = resolveImageSize(settings.width, settings.height, &camera);
+  if (!size) return size.error();
+  frame.camera = makeFrameCamera(camera, size->width, size->height);
+
+  State& state = *state_;
+  state.lights = scene.lights;
+  Vec3 ambient = scene.ambient;
+  if (state.lights.empty() && ambient == Vec3(0.0f)) {
+    if (settings.default_lights) {
+      addDefaultLights(state.lights, ambient, frame.camera);
+      frame.warnings.push_back("scene has no lights: using the default light rig");
+    } else {
+      frame.warnings.push_back("scene has no lights and default lights are off");
+    }
+  }
+  if (scene.instances.empty()) frame.warnings.push_back("scene has no meshes");
+  const LightSet light_set = prepareLights(state.lights, ambient, settings.shading.ambient);
+
+  const int threads = settings.threads > 0 ? settings.threads : state.default_threads;
+  RenderStats& st = frame.stats;
+  st.width = size->width;
+  st.height = size->height;
+  st.threads = threads;
+  st.tile_size = settings.tile_size;
+  st.lights = state.lights.size();
+
+  ProgressListener* const progress = control.progress;
+  auto cancelled = [&] {
+    return control.cancel && control.cancel->load(std::memory_order_relaxed);
+  };
+  // The images, one per variant in the order asked for; a reused frame keeps
+  // the planes of the variant it had in the same place.
+  frame.images.resize(settings.variants.size());
+  for (size_t i = 0; i < settings.variants.size(); ++i) frame.images[i].variant = settings.variants[i];
+  if (!settings.light_count) frame.light_count = Plane<float>{};
+
+  Status failure;
+  state.arenaFor(threads).execute([&] {
+    Stopwatch clock;
+    const bool gouraud = contains(settings.variants, ShadingVariant::Gouraud);
+    {
+      StageScope stage(progress, "geometry");
+      if (Status s = buildFrameGeometry(scene, frame.camera, state.geometry); !s) {
+        failure = s;
+        return;
+      }
+      if (gouraud) shadeVertices(state.geometry, frame.camera, light_set, settings.shading);
+      st.vertex_ms = clock.ms();
+    }
+    if (cancelled()) {
+      failure = cancelledError();
+      return;
+    }
+
+    {
+      StageScope stage(progress, "gbuffer");
+      clock.restart();
+      const GBufferPassStats gs = state.gbuffer_pass.render(
+          state.geometry, frame.camera, RasterSettings{settings.tile_size, gouraud}, frame.gbuffer);
+      st.gbuffer_ms = st.vertex_ms + clock.ms();
+      st.bin_ms = gs.bin_ms;
+      st.raster_ms = gs.raster_ms;
+      st.triangles_in = gs.bins.triangles_in;
+      st.triangles_drawn = gs.bins.triangles_drawn;
+      st.triangles_invalid = gs.bins.triangles_invalid;
+      st.triangles_culled = gs.bins.triangles_culled;
+      st.triangles_degenerate = gs.bins.triangles_degenerate;
+      st.triangles_outside = gs.bins.triangles_outside;
+      st.triangles_clipped = gs.bins.triangles_clipped;
+    }
+    if (cancelled()) {
+      failure = cancelledError();
+      return;
+    }
+
+    LightingOptions lighting;
+    lighting.culling = settings.culling;
+    lighting.tile_size = settings.lighting_tile;
+    st.kernel = std::string(isaName(lighting.isa));
+    // Tile bounds and light lists once, for every lit variant (and the
+    // light-count plane): built on first use.
+    bool prepared = false, counted = false;
+    auto light = [&](bool toon, RgbaImage& image) {
+      if (!prepared) {
+        Stopwatch cull_clock;
+        const LightingStats ps =
+            state.lighting_pass.prepare(frame.gbuffer, frame.camera, light_set, lighting);
+        st.culling_ms = ps.bounds_ms + ps.cull_ms;
+        st.light_list_builds = 1;
+        st.lighting_ms += cull_clock.ms();
+        prepared = true;
+      }
+      Plane<float>* count = settings.light_count && !counted ? &frame.light_count : nullptr;
+      const LightingStats ls = state.lighting_pass.shade(settings.shading, toon, image, count);
+      if (!counted) {
+        st.light_pixel_evaluations = ls.light_pixel_evaluations;
+        st.lights_per_pixel = ls.averageLightsPerPixel();
+      }
+      counted = true;
+    };
+    for (VariantImage& vi : frame.images) {
+      if (cancelled()) {
+        failure = cancelledError();
+        return;
+      }
+      StageScope stage(progress, variantName(vi.variant));
+      clock.restart();
+      switch (vi.variant) {
+        case ShadingVariant::Phong:
+          light(false, vi.image);
+          st.lighting_ms += clock.ms();
+          break;
+        case ShadingVariant::Gouraud:
+          copyGouraud(frame.gbuffer, vi.image);
+          st.post_ms += clock.ms();
+          break;
+        case ShadingVariant::Flat:
+          shadeFlat(frame.gbuffer, state.geometry, frame.camera, light_set, settings.shading,
+                    vi.image);
+          st.post_ms += clock.ms();
+          break;
+        case ShadingVariant::Toon:
+          light(true, vi.image);
+          drawToonOutlines(frame.gbuffer, settings.shading.toon, vi.image);
+          st.post_ms += clock.ms();
+          break;
+      }
+    }
+    if (settings.light_count && !counted) {  // no lit variant: count with a Phong pass
+      RgbaImage unused;
+      light(false, unused);
+    }
+  });
+  return failure;
+}
+
+Expected<Frame> render(const Scene& scene, const RenderSettings& settings,
+                       const RenderControl& control) {
+  Renderer renderer(settings.threads);
+  Frame frame;
+  if (Status s = renderer.render(scene, settings, frame, control); !s) return s.error();
+  return frame;
+}
+
+}  // namespace tessera

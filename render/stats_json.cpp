@@ -1,0 +1,40 @@
+#include <tessera/stats.h>
+
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+
+namespace tessera {
+
+std::string statsJson(const RenderStats& s, const StageTimings& t,
+                      const std::string& scene_path) {
+  nlohmann::ordered_json j;
+  j["scene"] = scene_path;
+  j["width"] = s.width;
+  j["height"] = s.height;
+  j["threads"] = s.threads;
+  j["tile_size"] = s.tile_size;
+  j["triangles_in"] = s.triangles_in;
+  j["triangles_drawn"] = s.triangles_drawn;
+  j["triangles_invalid"] = s.triangles_invalid;
+  j["triangles_culled"] = s.triangles_culled;
+  j["triangles_degenerate"] = s.triangles_degenerate;
+  j["triangles_outside"] = s.triangles_outside;
+  j["triangles_clipped"] = s.triangles_clipped;
+  j["lights"] = s.lights;
+  j["lighting_kernel"] = s.kernel;
+  j["light_pixel_evaluations"] = s.light_pixel_evaluations;
+  j["lights_per_pixel"] = s.lights_per_pixel;
+  j["timings_ms"] = {{"load", t.load},
+                     {"gbuffer", s.gbuffer_ms},
+                     {"lighting", s.lighting_ms},
+                     {"post", s.post_ms},
+                     {"write", t.write},
+                     {"total", t.total}};
+  j["gbuffer_detail_ms"] = {{"vertex", s.vertex_ms}, {"bin", s.bin_ms}, {"raster", s.raster_ms}};
+  j["lighting_detail_ms"] = {{"culling", s.culling_ms}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace tessera

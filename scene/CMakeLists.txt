@@ -1,0 +1,12 @@
+# The scene: model helpers, glTF loading, textures, the frame's camera.
+tessera_layer(scene DEPENDS core)
+target_sources(tessera_scene PRIVATE
+  frame_camera.cpp
+  gltf_loader.cpp
+  image_decode.cpp
+  mesh_normals.cpp
+  path_policy.cpp
+  texture.cpp
+  texture_tangents.cpp
+)
+target_link_libraries(tessera_scene PRIVATE TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
