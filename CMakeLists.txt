@@ -66,7 +66,6 @@ endif()
 # that sees only its own folder, the folders of the layers below it and the
 # public headers, so an upward #include does not compile.
 include(cmake/TesseraLayers.cmake)
-set(TESSERA_LAYERS core scene gbuffer lighting render output)
 add_subdirectory(core)
 add_subdirectory(scene)
 add_subdirectory(gbuffer)

@@ -13,6 +13,9 @@
 # tessera_check_public_includes() refuses, at configure time, a layer file
 # that includes the public header of a layer above it.
 
+# Bottom to top.
+set(TESSERA_LAYERS core scene gbuffer lighting render output)
+
 # tessera_layer(NAME [DEPENDS lower...]) in NAME's own CMakeLists.txt.
 function(tessera_layer name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "DEPENDS")
@@ -54,14 +57,20 @@ function(tessera_layer_rank layer out)
   set(${out} ${rank} PARENT_SCOPE)
 endfunction()
 
+# tessera_check_public_includes([ROOT dir]): ROOT defaults to the source
+# tree; tests/layering runs it on a tree made to break the rule.
 function(tessera_check_public_includes)
+  cmake_parse_arguments(PARSE_ARGV 0 arg "" "ROOT" "")
+  set(root "${PROJECT_SOURCE_DIR}")
+  if(arg_ROOT)
+    set(root "${arg_ROOT}")
+  endif()
   set(problems)
-  set(public_dir "${PROJECT_SOURCE_DIR}/include/tessera")
+  set(public_dir "${root}/include/tessera")
   # Each layer's files, and each public header (ranked as its layer).
   set(checks)
   foreach(layer IN LISTS TESSERA_LAYERS)
-    file(GLOB files "${PROJECT_SOURCE_DIR}/${layer}/*.h" "${PROJECT_SOURCE_DIR}/${layer}/*.cpp"
-                    "${PROJECT_SOURCE_DIR}/${layer}/*.inc")
+    file(GLOB files "${root}/${layer}/*.h" "${root}/${layer}/*.cpp" "${root}/${layer}/*.inc")
     foreach(f IN LISTS files)
       list(APPEND checks "${layer}|${f}")
     endforeach()
@@ -82,6 +91,13 @@ function(tessera_check_public_includes)
       continue()
     endif()
     tessera_layer_rank(${layer} rank)
+    if(file MATCHES "/include/tessera/")
+      # A public header includes public headers only: it is installed alone.
+      file(STRINGS "${file}" private_lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
+      if(private_lines)
+        list(APPEND problems "${file}: a public header includes a private one: ${private_lines}")
+      endif()
+    endif()
     file(STRINGS "${file}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*<tessera/")
     foreach(line IN LISTS lines)
       string(REGEX REPLACE ".*<tessera/([a-z_]+)\\.h>.*" "\\1" header "${line}")

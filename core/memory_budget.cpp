@@ -1,5 +1,6 @@
 #include "core/memory_budget.h"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -35,6 +36,12 @@ uint64_t availableMemoryBytes() {
   for (const char* cgroup :
        {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
     const uint64_t l = readLimit(cgroup);
+    if (l > 0 && (limit == 0 || l < limit)) limit = l;
+  }
+  // An address-space limit (ulimit -v) caps what can be allocated too.
+  rlimit as{};
+  if (getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) {
+    const uint64_t l = uint64_t(as.rlim_cur);
     if (l > 0 && (limit == 0 || l < limit)) limit = l;
   }
   return limit;

@@ -8,8 +8,8 @@
 
 namespace tessera {
 
-// Physical memory, or the cgroup v2/v1 limit of this process when lower; 0
-// when neither can be read.
+// Physical memory, or the cgroup v2/v1 limit or the address-space limit
+// (RLIMIT_AS, ulimit -v) of this process when lower; 0 when none can be read.
 uint64_t availableMemoryBytes();
 
 // Half of availableMemoryBytes(); 4 GiB when that is unknown.

@@ -153,11 +153,19 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
                                    const std::vector<TileDepthBounds>& bounds, CullingMode mode,
                                    KernelIsa isa) {
   TileLightLists out;
+  buildTileLightLists(set, camera, grid, bounds, mode, isa, out);
+  return out;
+}
+
+void buildTileLightLists(const LightSet& set, const FrameCamera& camera,
+                         const LightingTileGrid& grid, const std::vector<TileDepthBounds>& bounds,
+                         CullingMode mode, KernelIsa isa, TileLightLists& out) {
   const size_t n = set.lights.size();
   if (mode == CullingMode::None) {
+    out.offsets.clear();
     out.lights.resize(n);
     std::iota(out.lights.begin(), out.lights.end(), 0u);
-    return out;
+    return;
   }
   const size_t tiles = size_t(grid.count());
   const size_t per_chunk = lightsPerChunk(n);
@@ -220,7 +228,6 @@ TileLightLists buildTileLightLists(const LightSet& set, const FrameCamera& camer
     scattering.taskEnds();
   });
   scattering.afterTasks();
-  return out;
 }
 
 }  // namespace tessera

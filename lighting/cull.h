@@ -67,5 +67,9 @@ TileLightLists buildTileLightLists(const LightSet& lights, const FrameCamera& ca
                                    const LightingTileGrid& grid,
                                    const std::vector<TileDepthBounds>& bounds, CullingMode mode,
                                    KernelIsa isa = bestKernelIsa());
+// The same into `out`, reusing its arrays (a renderer's lists from frame to frame).
+void buildTileLightLists(const LightSet& lights, const FrameCamera& camera,
+                         const LightingTileGrid& grid, const std::vector<TileDepthBounds>& bounds,
+                         CullingMode mode, KernelIsa isa, TileLightLists& out);
 
 }  // namespace tessera

@@ -190,13 +190,13 @@ LightingStats LightingPass::prepare(const GBuffer& gb, const FrameCamera& camera
   if (options.culling == CullingMode::None) {
     bounds_.clear();
   } else {
-    bounds_ = computeTileDepthBounds(gb, grid_, options.isa,
-                                     options.culling == CullingMode::Clusters);
+    computeTileDepthBounds(gb, grid_, options.isa, options.culling == CullingMode::Clusters,
+                           bounds_);
   }
   stats.bounds_ms = msSince(t0);
 
   t0 = Clock::now();
-  lists_ = buildTileLightLists(lights, camera, grid_, bounds_, options.culling, options.isa);
+  buildTileLightLists(lights, camera, grid_, bounds_, options.culling, options.isa, lists_);
   stats.cull_ms = msSince(t0);
   soa_ = makeLightSoA(lights);
   return stats;

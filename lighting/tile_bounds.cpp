@@ -34,7 +34,14 @@ constexpr int kWidestVector = 16;  // lanes: the column arrays are padded to it
 std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
                                                      const LightingTileGrid& grid,
                                                      KernelIsa isa, bool slice_masks) {
-  std::vector<TileDepthBounds> bounds(size_t(grid.count()));
+  std::vector<TileDepthBounds> bounds;
+  computeTileDepthBounds(gb, grid, isa, slice_masks, bounds);
+  return bounds;
+}
+
+void computeTileDepthBounds(const GBuffer& gb, const LightingTileGrid& grid, KernelIsa isa,
+                            bool slice_masks, std::vector<TileDepthBounds>& bounds) {
+  bounds.resize(size_t(grid.count()));  // every entry is written below
   const CullKernels& kernel = cullKernels(isa);
   const int padded = (grid.width + kWidestVector - 1) / kWidestVector * kWidestVector;
   // One task per strip of one tile row. The kernels walk it row by row
@@ -82,7 +89,6 @@ std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gb,
       row[tx].slice_mask = m;
     }
   });
-  return bounds;
 }
 
 std::vector<TileDepthBounds> computeTileDepthBoundsReference(const GBuffer& gb,

@@ -63,6 +63,9 @@ std::vector<TileDepthBounds> computeTileDepthBounds(const GBuffer& gbuffer,
                                                      const LightingTileGrid& grid,
                                                      KernelIsa isa = bestKernelIsa(),
                                                      bool slice_masks = true);
+// The same into `bounds`, reusing its storage.
+void computeTileDepthBounds(const GBuffer& gbuffer, const LightingTileGrid& grid, KernelIsa isa,
+                            bool slice_masks, std::vector<TileDepthBounds>& bounds);
 
 // The reference the kernels must equal bit for bit: tile by tile, pixel by
 // pixel, scalar. For tests.

@@ -6,11 +6,15 @@
 #include <ImfHeader.h>
 #include <ImfIO.h>
 #include <ImfOutputFile.h>
+#include <ImfThreading.h>
 
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
+#include <mutex>
+#include <thread>
 #include <exception>
 #include <set>
 #include <string>
@@ -79,6 +83,17 @@ Status validate(const std::filesystem::path& path, int width, int height,
   return {};
 }
 
+// OpenEXR compresses on its process-wide thread pool, which is empty until
+// someone sizes it. The library sizes it once, to the machine's cores, unless
+// the caller already chose a count (which it keeps).
+void ensureExrThreadPool() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    if (Imf::globalThreadCount() == 0)
+      Imf::setGlobalThreadCount(int(std::max(1u, std::thread::hardware_concurrency())));
+  });
+}
+
 }  // namespace
 
 Status writeExr(const std::filesystem::path& path, int width, int height,
@@ -101,8 +116,8 @@ Status writeExr(const std::filesystem::path& path, int width, int height,
       char* base = const_cast<char*>(reinterpret_cast<const char*>(channel.data));
       frame.insert(channel.name, Imf::Slice(Imf::FLOAT, base, sizeof(float), rowBytes));
     }
-    // The thread count stays the process-wide setting (see DEPENDENCIES.md).
-    Imf::OutputFile out(stream, header);
+    ensureExrThreadPool();
+    Imf::OutputFile out(stream, header, Imf::globalThreadCount());
     out.setFrameBuffer(frame);
     out.writePixels(height);
   } catch (const std::exception& e) {

@@ -54,7 +54,7 @@ Status checkFrameBudget(const FrameSize& size, uint64_t budget_bytes, const std:
   const uint64_t total = saturatingAdd(saturatingAdd(f.pixels, f.geometry), f.lights);
   if (total <= budget) return {};
   return makeError(ErrorKind::Resource,
-                   (what.empty() ? std::string("frame") : what) + ": the frame needs about " +
+                   (what.empty() ? std::string() : what + ": ") + "the frame needs about " +
                        mib(total) + " (" + std::to_string(size.width) + "x" +
                        std::to_string(size.height) + " pixels: " + mib(f.pixels) + ", " +
                        std::to_string(size.triangles) + " triangles: " + mib(f.geometry) + ", " +

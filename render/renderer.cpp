@@ -192,7 +192,7 @@ Status Renderer::render(const Scene& scene, const RenderSettings& settings, Fram
                         const RenderControl& control) {
   if (Status s = validateSettings(settings); !s) return s;
   if (Status s = validateScene(scene); !s) return s;
-  if (Status s = checkFrameBudget(scene, settings, "frame"); !s) return s;
+  if (Status s = checkFrameBudget(scene, settings, ""); !s) return s;
 
   frame.warnings.clear();
   frame.stats = RenderStats{};

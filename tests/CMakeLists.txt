@@ -11,15 +11,28 @@ add_executable(tessera_tests
   test_light_count_output.cpp
   test_light_culling.cpp
   test_light_terms.cpp
+  test_memory_budget_cli.cpp
   test_raster_conformance.cpp
   test_raster_coverage.cpp
   test_raster_kernels.cpp
   test_render_closed_form.cpp
+  test_renderer.cpp
   test_sample_models.cpp
   test_shade_tile.cpp
   test_shading_variants.cpp
   test_textures.cpp
   test_tile_bounds.cpp
+  test_reference_frames.cpp
+  reference/camera_rays.cpp
+  reference/compare.cpp
+  reference/intersect.cpp
+  reference/lighting.cpp
+  reference/materials.cpp
+  reference/reference_renderer.cpp
+  reference/scenes.cpp
+  reference/textures.cpp
+  reference/variants.cpp
+  reference/world_triangles.cpp
 )
 target_link_libraries(tessera_tests PRIVATE tessera::tessera tessera_core tessera_scene tessera_gbuffer tessera_lighting tessera_render tessera_output
                       GTest::gtest GTest::gtest_main
@@ -40,3 +53,10 @@ if(TESSERA_INSTALL)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/check.cmake)
   set_tests_properties(Package.FindPackageTesseraBuildsAndRendersAConsumer PROPERTIES TIMEOUT 300)
 endif()
+
+# The layering, proved by trying an upward include (tests/layering/check.cmake).
+add_test(NAME Layers.UpwardIncludesDoNotCompile
+         COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DSRC=${PROJECT_SOURCE_DIR}
+                 -DBIN=${PROJECT_BINARY_DIR}/layering-test
+                 "-DCORE_INCLUDES=$<JOIN:$<TARGET_PROPERTY:tessera_core,INTERFACE_INCLUDE_DIRECTORIES>,|>"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check.cmake)

@@ -1,0 +1,356 @@
+// The persistent Renderer: frame after frame into one Frame gives, bit for
+// bit, what a fresh render of the same request gives, whatever changed in
+// between (size, camera, scene, lights, variants, threads); the light lists
+// are built once per frame for every lit variant; progress and cancellation
+// reach the caller; resident memory stays flat over a loop of frames.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <tessera/gltf.h>
+#include <tessera/renderer.h>
+
+#include "random_triangles.h"
+
+namespace tessera {
+namespace {
+
+const char* kRoom = TESSERA_SOURCE_DIR "/assets/default/room.gltf";
+
+template <class T>
+bool samePlane(const Plane<T>& a, const Plane<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+bool samePlane3(const Plane3& a, const Plane3& b) {
+  return samePlane(a.x, b.x) && samePlane(a.y, b.y) && samePlane(a.z, b.z);
+}
+
+// Every plane of the G-buffer, every variant's image and the light counts.
+void expectSameFrame(const Frame& got, const Frame& want, const std::string& what) {
+  const GBuffer& g = got.gbuffer;
+  const GBuffer& w = want.gbuffer;
+  ASSERT_EQ(g.width, w.width) << what;
+  ASSERT_EQ(g.height, w.height) << what;
+  EXPECT_TRUE(samePlane(g.depth, w.depth)) << what << ": depth";
+  EXPECT_TRUE(samePlane(g.visibility, w.visibility)) << what << ": visibility";
+  EXPECT_TRUE(samePlane(g.view_depth, w.view_depth)) << what << ": view depth";
+  EXPECT_TRUE(samePlane3(g.position, w.position)) << what << ": position";
+  EXPECT_TRUE(samePlane3(g.normal, w.normal)) << what << ": normal";
+  EXPECT_TRUE(samePlane3(g.ka, w.ka)) << what << ": ka";
+  EXPECT_TRUE(samePlane3(g.kd, w.kd)) << what << ": kd";
+  EXPECT_TRUE(samePlane3(g.ks, w.ks)) << what << ": ks";
+  EXPECT_TRUE(samePlane3(g.ke, w.ke)) << what << ": ke";
+  EXPECT_TRUE(samePlane(g.shininess, w.shininess)) << what << ": shininess";
+  EXPECT_TRUE(samePlane(got.light_count, want.light_count)) << what << ": light count";
+  ASSERT_EQ(got.images.size(), want.images.size()) << what;
+  for (size_t i = 0; i < got.images.size(); ++i) {
+    const RgbaImage& a = got.images[i].image;
+    const RgbaImage& b = want.images[i].image;
+    const std::string name = what + ": " + std::string(variantName(want.images[i].variant));
+    EXPECT_EQ(got.images[i].variant, want.images[i].variant) << name;
+    EXPECT_TRUE(samePlane(a.r, b.r) && samePlane(a.g, b.g) && samePlane(a.b, b.b) &&
+                samePlane(a.a, b.a))
+        << name;
+  }
+}
+
+Frame freshRender(const Scene& scene, const RenderSettings& settings) {
+  Expected<Frame> frame = render(scene, settings);
+  EXPECT_TRUE(frame.ok()) << frame.error().message;
+  return frame.ok() ? std::move(*frame) : Frame{};
+}
+
+Scene loadRoom() {
+  Expected<LoadedScene> loaded = loadGltf(kRoom);
+  EXPECT_TRUE(loaded.ok()) << loaded.error().message;
+  return loaded.ok() ? std::move(loaded->scene) : Scene{};
+}
+
+// A sequence of requests that changes one thing at a time, each rendered by
+// one Renderer into one Frame and compared with a fresh render.
+TEST(Renderer, EveryFrameOfASequenceEqualsAFreshRender) {
+  Scene scene = loadRoom();
+  ASSERT_FALSE(scene.meshes.empty());
+  Renderer renderer(2);
+  Frame frame;
+  RenderSettings s;
+  s.width = 160;
+  s.height = 90;
+  s.variants = {ShadingVariant::Phong, ShadingVariant::Toon};
+  s.light_count = true;
+
+  struct Step {
+    const char* what;
+    void (*change)(Scene&, RenderSettings&);
+  };
+  const Step steps[] = {
+      {"first frame", [](Scene&, RenderSettings&) {}},
+      {"same request again", [](Scene&, RenderSettings&) {}},
+      {"camera moved",
+       [](Scene& sc, RenderSettings&) { sc.camera->camera_to_world[3] += Vec4(0.3f, 0.1f, 0, 0); }},
+      {"larger image",
+       [](Scene&, RenderSettings& st) {
+         st.width = 320;
+         st.height = 180;
+       }},
+      {"smaller image, other aspect",
+       [](Scene&, RenderSettings& st) {
+         st.width = 96;
+         st.height = 128;
+       }},
+      {"instance moved",
+       [](Scene& sc, RenderSettings&) { sc.instances[0].object_to_world[3] += Vec4(0, 0.2f, 0, 0); }},
+      {"mesh added",
+       [](Scene& sc, RenderSettings&) {
+         Mesh tri;
+         tri.positions = {{-1, 0.5f, 0}, {1, 0.5f, 0}, {0, 2, 0}};
+         tri.normals.assign(3, Vec3(0, 0, 1));
+         tri.indices = {0, 1, 2};
+         sc.meshes.push_back(tri);
+         sc.instances.push_back({uint32_t(sc.meshes.size() - 1), Mat4(1.0f)});
+       }},
+      {"lights added",
+       [](Scene& sc, RenderSettings&) {
+         for (int i = 0; i < 40; ++i) {
+           Light l;
+           l.type = LightType::Point;
+           l.position = Vec3(-3.0f + 0.15f * float(i), 1.0f, -1.0f + 0.05f * float(i));
+           l.diffuse = l.specular = Vec3(0.2f, 0.1f, 0.05f * float(i % 5));
+           l.attenuation = Vec3(1.0f, 0.0f, 2.0f);
+           l.range = 2.0f;
+           sc.lights.push_back(l);
+         }
+       }},
+      {"every variant, clusters",
+       [](Scene&, RenderSettings& st) {
+         st.variants = {ShadingVariant::Flat, ShadingVariant::Phong, ShadingVariant::Gouraud,
+                        ShadingVariant::Toon};
+         st.culling = CullingMode::Clusters;
+       }},
+      {"lights removed",
+       [](Scene& sc, RenderSettings&) { sc.lights.resize(1); }},
+      {"one thread, Blinn-Phong",
+       [](Scene&, RenderSettings& st) {
+         st.threads = 1;
+         st.shading.specular = SpecularModel::BlinnPhong;
+       }},
+      {"default camera, no light counts",
+       [](Scene&, RenderSettings& st) {
+         st.default_camera = true;
+         st.light_count = false;
+         st.variants = {ShadingVariant::Phong};
+       }},
+  };
+  for (const Step& step : steps) {
+    step.change(scene, s);
+    ASSERT_TRUE(renderer.render(scene, s, frame)) << step.what;
+    expectSameFrame(frame, freshRender(scene, s), step.what);
+  }
+}
+
+TEST(Renderer, LightListsAreBuiltOnceForEveryLitVariant) {
+  const Scene scene = loadRoom();
+  RenderSettings s;
+  s.width = 128;
+  s.height = 72;
+  s.variants = {ShadingVariant::Phong, ShadingVariant::Gouraud, ShadingVariant::Flat,
+                ShadingVariant::Toon};
+  const Frame all = freshRender(scene, s);
+  EXPECT_EQ(all.stats.light_list_builds, 1);
+  // Shared lists give each variant what it gets rendered alone.
+  for (const VariantImage& vi : all.images) {
+    RenderSettings alone = s;
+    alone.variants = {vi.variant};
+    const Frame one = freshRender(scene, alone);
+    ASSERT_EQ(one.images.size(), 1u);
+    const RgbaImage& a = vi.image;
+    const RgbaImage& b = one.images[0].image;
+    EXPECT_TRUE(samePlane(a.r, b.r) && samePlane(a.g, b.g) && samePlane(a.b, b.b) &&
+                samePlane(a.a, b.a))
+        << variantName(vi.variant);
+  }
+  RenderSettings unlit = s;
+  unlit.variants = {ShadingVariant::Gouraud};
+  EXPECT_EQ(freshRender(scene, unlit).stats.light_list_builds, 0);
+}
+
+// Records the stages in the order they begin and end.
+class StageLog final : public ProgressListener {
+ public:
+  void begin(std::string_view stage, size_t) override {
+    events.push_back(std::string("+").append(stage));
+  }
+  void advance(size_t) override {}
+  void end() override { events.push_back("-"); }
+  std::vector<std::string> events;
+};
+
+TEST(Renderer, ReportsEveryStageInOrder) {
+  const Scene scene = loadRoom();
+  RenderSettings s;
+  s.width = 64;
+  s.height = 36;
+  s.variants = {ShadingVariant::Toon, ShadingVariant::Phong};
+  StageLog log;
+  Renderer renderer(1);
+  Frame frame;
+  ASSERT_TRUE(renderer.render(scene, s, frame, {&log, nullptr}));
+  const std::vector<std::string> want = {"+geometry", "-", "+gbuffer", "-",
+                                         "+toon",     "-", "+phong",   "-"};
+  EXPECT_EQ(log.events, want);
+}
+
+// Sets the flag when a given stage begins, as a signal handler would.
+class CancelAt final : public ProgressListener {
+ public:
+  CancelAt(std::string stage, CancelFlag& flag) : stage_(std::move(stage)), flag_(flag) {}
+  void begin(std::string_view stage, size_t) override {
+    begun.emplace_back(stage);
+    if (stage == stage_) flag_.store(true);
+  }
+  void advance(size_t) override {}
+  void end() override {}
+  std::vector<std::string> begun;
+
+ private:
+  std::string stage_;
+  CancelFlag& flag_;
+};
+
+TEST(Renderer, CancellationStopsAtTheNextStageAndTheRendererStaysUsable) {
+  const Scene scene = loadRoom();
+  RenderSettings s;
+  s.width = 64;
+  s.height = 36;
+  s.variants = {ShadingVariant::Phong, ShadingVariant::Toon};
+  Renderer renderer(2);
+  Frame frame;
+  {
+    CancelFlag flag{true};
+    const Status st = renderer.render(scene, s, frame, {nullptr, &flag});
+    ASSERT_FALSE(st);
+    EXPECT_EQ(st.error().kind, ErrorKind::Cancelled);
+  }
+  {
+    CancelFlag flag{false};
+    CancelAt at("gbuffer", flag);
+    const Status st = renderer.render(scene, s, frame, {&at, &flag});
+    ASSERT_FALSE(st);
+    EXPECT_EQ(st.error().kind, ErrorKind::Cancelled);
+    // The G-buffer stage finished; no variant started.
+    EXPECT_EQ(at.begun, (std::vector<std::string>{"geometry", "gbuffer"}));
+  }
+  CancelFlag flag{false};
+  ASSERT_TRUE(renderer.render(scene, s, frame, {nullptr, &flag}));
+  expectSameFrame(frame, freshRender(scene, s), "after two cancelled frames");
+}
+
+TEST(Renderer, ErrorsComeBackAsValuesAndTheRendererStaysUsable) {
+  const Scene scene = loadRoom();
+  Renderer renderer(2);
+  Frame frame;
+  RenderSettings bad;
+  bad.width = 64;
+  bad.height = 36;
+  bad.tile_size = 3;
+  Status st = renderer.render(scene, bad, frame);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.error().kind, ErrorKind::Usage);
+
+  Scene broken = scene;
+  broken.instances.push_back({uint32_t(broken.meshes.size()), Mat4(1.0f)});
+  RenderSettings s;
+  s.width = 64;
+  s.height = 36;
+  st = renderer.render(broken, s, frame);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.error().kind, ErrorKind::Scene);
+
+  RenderSettings tight = s;
+  tight.memory_budget = 1024;  // bytes: nothing fits
+  st = renderer.render(scene, tight, frame);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.error().kind, ErrorKind::Resource);
+  EXPECT_EQ(st.error().message.find("--"), std::string::npos) << "names a CLI flag: "
+                                                              << st.error().message;
+
+  ASSERT_TRUE(renderer.render(scene, s, frame));
+  expectSameFrame(frame, freshRender(scene, s), "after three failed frames");
+}
+
+// Resident set size in bytes (Linux), 0 where /proc cannot be read.
+size_t residentBytes() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long pages = 0, resident = 0;
+  const int n = std::fscanf(f, "%lu %lu", &pages, &resident);
+  std::fclose(f);
+  return n == 2 ? size_t(resident) * size_t(4096) : 0;
+}
+
+// 50 frames at 1080p through one Renderer: what the first frame made
+// resident is all a steady frame needs, and the last frame is identical to
+// a fresh render (the sequence test above compares every frame).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+TEST(Renderer, FiftyFramesAt1080pKeepResidentMemoryFlat) {
+  if (residentBytes() == 0) GTEST_SKIP() << "no /proc/self/statm to read resident memory from";
+  if (kSanitized) GTEST_SKIP() << "a sanitizer's allocator keeps freed memory in quarantine";
+  Scene scene;
+  scene.materials.push_back(phongMaterial(Vec3(0.6f), Vec3(0.3f), 16.0f, Vec3(0.6f)));
+  scene.meshes.emplace_back();
+  scene.meshes[0].material = 0;
+  scene.instances.push_back({0, Mat4(1.0f)});
+  addRandomTriangles(scene, 1000, 7);
+  for (int i = 0; i < 32; ++i) {
+    Light l;
+    l.type = LightType::Point;
+    l.position = Vec3(-3.0f + 0.1f * float(i), 2.0f * std::sin(float(i)), -4.0f);
+    l.attenuation = Vec3(1.0f, 0.0f, 1.0f);
+    l.range = 3.0f;
+    scene.lights.push_back(l);
+  }
+  Camera cam;
+  cam.yfov = 1.0f;
+  scene.camera = cam;
+  RenderSettings s;
+  s.width = 1920;
+  s.height = 1080;
+  Renderer renderer(2);
+  Frame frame;
+  size_t after_first = 0, most = 0;
+  for (int f = 0; f < 50; ++f) {
+    // The camera turns a little every frame: new bins, new light lists.
+    const float a = 0.004f * float(f);
+    scene.camera->camera_to_world =
+        Mat4(Vec4(std::cos(a), 0, -std::sin(a), 0), Vec4(0, 1, 0, 0),
+             Vec4(std::sin(a), 0, std::cos(a), 0), Vec4(0, 0, 0, 1));
+    ASSERT_TRUE(renderer.render(scene, s, frame)) << "frame " << f;
+    const size_t rss = residentBytes();
+    if (f == 0) after_first = rss;
+    most = std::max(most, rss);
+  }
+  // Allow what malloc's free lists move around (a few MB of bins and light
+  // lists), far below one G-buffer (182 MB) or even one image plane (8 MB).
+  EXPECT_LT(most, after_first + (size_t(4) << 20))
+      << "after the first frame " << (after_first >> 20) << " MiB, at most " << (most >> 20)
+      << " MiB";
+  expectSameFrame(frame, freshRender(scene, s), "frame 50");
+}
+
+}  // namespace
+}  // namespace tessera
