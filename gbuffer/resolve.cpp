@@ -561,7 +561,7 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   column_a.resize(size_t(rect.x1 - rect.x0));
   for (int x = rect.x0; x < rect.x1; ++x) column_a[size_t(x - rect.x0)] = image_plane.a(camera, x);
   // The kernel addresses entries by 32-bit byte offsets: at most one entry per pixel.
-  const bool kernel = simd && perspective && !gouraud && resolveKernelAvailable() &&
+  const bool kernel = simd && perspective && resolveKernelAvailable() &&
                       size_t(rect.x1 - rect.x0) * size_t(rect.y1 - rect.y0) <
                           size_t(INT32_MAX) / sizeof(PrimitiveResolve);
   ResolveSegmentInput segment;
@@ -570,6 +570,7 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   segment.offset = offset;
   segment.width = camera.width;
   segment.half_width = camera.half_width;
+  segment.gouraud = gouraud;
   for (int k = 0; k < 3; ++k) {
     segment.right[k] = r[k];
     segment.eye[k] = camera.eye[k];

@@ -71,6 +71,7 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
   const __m256 fx = _mm256_set1_ps(in.forward[0]), fy = _mm256_set1_ps(in.forward[1]),
                fz = _mm256_set1_ps(in.forward[2]);
   const char* const base = reinterpret_cast<const char*>(in.entries);
+  const int planes = in.gouraud ? kResolveKernelPlanes + 3 : kResolveKernelPlanes;
   uint64_t redo = 0;
 
   for (int i = 0; i < in.count; i += 8) {
@@ -83,7 +84,7 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     float* const out = stage + i;
     if (covered == 0) {  // nothing here: the empty values
       _mm256_storeu_ps(out, inf_f);
-      for (int k = 1; k < kResolveKernelPlanes; ++k) _mm256_storeu_ps(out + k * kResolveSegment, zero_f);
+      for (int k = 1; k < planes; ++k) _mm256_storeu_ps(out + k * kResolveSegment, zero_f);
       continue;
     }
     // The group's distinct primitives, first lane first; more than
@@ -103,7 +104,7 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     if (left != 0) {
       redo |= uint64_t(covered) << i;
       _mm256_storeu_ps(out, inf_f);  // the uncovered lanes' empty values
-      for (int k = 1; k < kResolveKernelPlanes; ++k) _mm256_storeu_ps(out + k * kResolveSegment, zero_f);
+      for (int k = 1; k < planes; ++k) _mm256_storeu_ps(out + k * kResolveSegment, zero_f);
       continue;
     }
 
@@ -198,6 +199,18 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     for (int k = 0; k < 13; ++k) {
       _mm256_storeu_ps(out + (7 + k) * kResolveSegment,
                        _mm256_and_ps(g.f(offsetof(PR, coefficients) + size_t(k) * kFloat), covered_f));
+    }
+    if (in.gouraud) {
+      // float(bary.x) * c0 + float(bary.y) * c1 + float(bary.z) * c2
+      for (int k = 0; k < 3; ++k) {
+        const size_t c = size_t(k) * kFloat;
+        const __m256 colour =
+            _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(f0, g.f(offsetof(PR, c0) + c)),
+                                        _mm256_mul_ps(f1, g.f(offsetof(PR, c1) + c))),
+                          _mm256_mul_ps(f2, g.f(offsetof(PR, c2) + c)));
+        _mm256_storeu_ps(out + (kResolveKernelPlanes + k) * kResolveSegment,
+                         _mm256_and_ps(colour, covered_f));
+      }
     }
   }
   return redo;

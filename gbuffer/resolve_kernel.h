@@ -1,6 +1,6 @@
 // The resolve's per-pixel arithmetic in SIMD, for the common case: a
 // perspective camera and primitives whose coefficients are their material's
-// (no texture, no vertex colour), without Gouraud colours. Eight pixels per
+// (no texture, no vertex colour), with or without Gouraud colours. Eight pixels per
 // step: the barycentrics and the position in double (8 lanes of AVX-512),
 // the rest in float. The pixels of a group show at most four primitives
 // (more go back to the scalar path), whose constants are broadcast and
@@ -30,6 +30,7 @@ struct ResolveSegmentInput {
   double row_dir[3];          // the ray direction through (x, y) is row_dir + a right
   double right[3];
   float eye[3], forward[3];   // for the view depth
+  bool gouraud = false;       // also the three Gouraud colour planes
 };
 
 inline constexpr int kResolveSegment = 64;
@@ -38,7 +39,8 @@ inline constexpr int kResolveSegment = 64;
 inline constexpr int kResolveKernelPlanes = 20;
 
 // Writes planes [0, kResolveKernelPlanes) of stage (kResolveSegment floats
-// each, contiguous) for in.count pixels, the empty values where uncovered.
+// each, contiguous) for in.count pixels, the empty values where uncovered;
+// with in.gouraud also the Gouraud colour planes that follow them.
 // Returns the pixels (bit i: pixel i) the caller must resolve itself.
 uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage);
 

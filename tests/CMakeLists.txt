@@ -17,6 +17,7 @@ add_executable(tessera_tests
   test_raster_kernels.cpp
   test_render_closed_form.cpp
   test_renderer.cpp
+  test_resolve_gouraud.cpp
   test_sample_models.cpp
   test_shade_tile.cpp
   test_shading_variants.cpp
