@@ -544,26 +544,31 @@ TEST_F(GltfLoader, MetallicRoughnessFallbackMatchesFormulas) {
       loadOk("pbr.gltf", b.json(oneMeshScene(primitive(pos, -1, R"(,"material":0)"), materials)))
           .scene;
   ASSERT_EQ(scene.materials.size(), 5u);
-  // B = (0.8,0.4,0.2), m = 0.25, rho = 0.5: kd = 0.75 B, ks = 0.03 + 0.25 B, alpha = 2/0.0625 - 2.
+  // B = (0.8,0.4,0.2), m = 0.25, rho = 0.5: kd = 0.75 B, ks = 0.03 + 0.25 B, ka = B,
+  // alpha = 2/0.0625 - 2.
   const Material& m0 = scene.materials[0];
   expectVec3Near(m0.diffuse, {0.6f, 0.3f, 0.15f});
-  expectVec3Near(m0.ambient, {0.6f, 0.3f, 0.15f});
+  expectVec3Near(m0.ambient, {0.8f, 0.4f, 0.2f});
   expectVec3Near(m0.specular, {0.23f, 0.13f, 0.08f});
   expectVec3Near(m0.emission, {0.1f, 0.2f, 0.3f});
   EXPECT_NEAR(m0.shininess, 30.0f, 1e-4f);
-  // m = 1, rho = 0: no diffuse, ks = B, alpha at its 2048 limit (not NaN or inf).
+  // m = 1, rho = 0: no diffuse, ks = B, ka = B (a metal still takes ambient
+  // light, in its base colour), alpha at its 2048 limit (not NaN or inf).
   const Material& m1 = scene.materials[1];
   expectVec3Near(m1.diffuse, {0, 0, 0});
+  expectVec3Near(m1.ambient, {0.5f, 0.6f, 0.7f});
   expectVec3Near(m1.specular, {0.5f, 0.6f, 0.7f});
   EXPECT_EQ(m1.shininess, 2048.0f);
   // m = 0, rho = 1: kd = B, ks = 0.04, alpha = clamp(0, 1, 2048) = 1.
   const Material& m2 = scene.materials[2];
   expectVec3Near(m2.diffuse, {0.2f, 0.4f, 0.6f});
+  expectVec3Near(m2.ambient, {0.2f, 0.4f, 0.6f});
   expectVec3Near(m2.specular, {0.04f, 0.04f, 0.04f});
   EXPECT_NEAR(m2.shininess, 1.0f, 1e-6f);
-  // glTF defaults (B = 1, m = 1, rho = 1): kd = 0, ks = 1, alpha = 1.
+  // glTF defaults (B = 1, m = 1, rho = 1): kd = 0, ks = 1, ka = 1, alpha = 1.
   const Material& m3 = scene.materials[3];
   expectVec3Near(m3.diffuse, {0, 0, 0});
+  expectVec3Near(m3.ambient, {1, 1, 1});
   expectVec3Near(m3.specular, {1, 1, 1});
   EXPECT_NEAR(m3.shininess, 1.0f, 1e-6f);
   // rho = 0.3: 2/0.0081 - 2 = 244.9136.
@@ -588,7 +593,7 @@ TEST_F(GltfLoader, ExtrasPhongOverridesFieldsIndividually) {
   ASSERT_EQ(scene.materials.size(), 2u);
   const Material& m0 = scene.materials[0];
   expectVec3Near(m0.diffuse, {0.9f, 0.1f, 0.1f});
-  expectVec3Near(m0.ambient, {0.6f, 0.3f, 0.15f});  // the mapped kd, not the override
+  expectVec3Near(m0.ambient, {0.8f, 0.4f, 0.2f});  // the mapped ka = B, not the diffuse override
   expectVec3Near(m0.specular, {0.23f, 0.13f, 0.08f});
   expectVec3Near(m0.emission, {0, 0, 0});
   EXPECT_EQ(m0.shininess, 7.0f);
@@ -634,9 +639,9 @@ TEST_F(GltfLoader, PrimitivesWithoutMaterialShareOneDefault) {
   ASSERT_EQ(scene.meshes.size(), 2u);
   EXPECT_EQ(scene.meshes[0].material, 1u);
   EXPECT_EQ(scene.meshes[1].material, 1u);
-  // B = 1, m = 1, rho = 1.
+  // B = 1, m = 1, rho = 1: ka = B = 1.
   expectVec3Near(fallback.diffuse, {0, 0, 0});
-  expectVec3Near(fallback.ambient, {0, 0, 0});
+  expectVec3Near(fallback.ambient, {1, 1, 1});
   expectVec3Near(fallback.specular, {1, 1, 1});
   EXPECT_NEAR(fallback.shininess, 1.0f, 1e-6f);
 }

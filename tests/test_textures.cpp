@@ -360,7 +360,9 @@ TEST_F(Textures, BaseColourIsFactorTimesTextureTimesVertexColour) {
   const size_t p = gb.index(3, 3);
   EXPECT_NEAR(gb.kd.x[p], 0.5f * srgbToLinear(128), 1e-6f);
   EXPECT_EQ(gb.kd.y[p], 0.0f);  // COLOR_0 is red
-  EXPECT_NEAR(gb.ka.x[p], gb.kd.x[p], 0.0f);  // ka = the mapped kd
+  // ka = B (here, with m = 0, also kd): factor x texture x vertex colour.
+  EXPECT_NEAR(gb.ka.x[p], 0.5f * srgbToLinear(128), 1e-6f);
+  EXPECT_EQ(gb.ka.y[p], 0.0f);
 }
 
 TEST_F(Textures, MetallicRoughnessTextureUsesBlueAndGreen) {
@@ -378,14 +380,44 @@ TEST_F(Textures, MetallicRoughnessTextureUsesBlueAndGreen) {
   const Frame frame = render(f.document(), 8, 8);
   const GBuffer& gb = frame.gbuffer;
   const size_t left = gb.index(1, 4), right = gb.index(6, 4);
-  // Left: m = 1, rho = 1: kd = 0, ks = B, alpha = clamp(0, 1, 2048) = 1.
+  // Left: m = 1, rho = 1: kd = 0, ks = B, ka = B (a metal under ambient light
+  // is not black), alpha = clamp(0, 1, 2048) = 1.
   EXPECT_EQ(gb.kd.x[left], 0.0f);
   EXPECT_NEAR(gb.ks.x[left], 0.8f, 1e-6f);
+  EXPECT_NEAR(gb.ka.x[left], 0.8f, 1e-6f);
+  EXPECT_NEAR(gb.ka.y[left], 0.4f, 1e-6f);
+  EXPECT_NEAR(gb.ka.z[left], 0.2f, 1e-6f);
   EXPECT_EQ(gb.shininess[left], 1.0f);
-  // Right: m = 0, rho = 0: kd = B, ks = 0.04, alpha = 2048.
+  // Right: m = 0, rho = 0: kd = B, ks = 0.04, ka = B, alpha = 2048.
   EXPECT_NEAR(gb.kd.y[right], 0.4f, 1e-6f);
+  EXPECT_NEAR(gb.ka.y[right], 0.4f, 1e-6f);
   EXPECT_NEAR(gb.ks.y[right], 0.04f, 1e-6f);
   EXPECT_EQ(gb.shininess[right], 2048.0f);
+}
+
+TEST_F(Textures, AmbientOverrideHoldsPerPixelOnATexturedMetal) {
+  // The same metal-rough texture; extras.phong.ambient fixes ka everywhere,
+  // while kd and ks still follow the texture per pixel.
+  Fixture f;
+  std::vector<uint8_t> mr = {0, 255, 255, 255, 0, 0, 0, 255};
+  f.images.push_back({{"uri", pngUri(mr, 2, 1)}});
+  f.samplers.push_back({{"magFilter", 9728}, {"minFilter", 9728}});
+  f.textures.push_back({{"source", 0}, {"sampler", 0}});
+  f.material = {{"pbrMetallicRoughness",
+                 {{"metallicRoughnessTexture", {{"index", 0}}},
+                  {"baseColorFactor", {0.8, 0.4, 0.2, 1}},
+                  {"metallicFactor", 1},
+                  {"roughnessFactor", 1}}},
+                {"extras", {{"phong", {{"ambient", {0.1, 0.2, 0.3}}}}}}};
+  const Frame frame = render(f.document(), 8, 8);
+  const GBuffer& gb = frame.gbuffer;
+  for (const size_t p : {gb.index(1, 4), gb.index(6, 4)}) {
+    EXPECT_NEAR(gb.ka.x[p], 0.1f, 1e-6f);
+    EXPECT_NEAR(gb.ka.y[p], 0.2f, 1e-6f);
+    EXPECT_NEAR(gb.ka.z[p], 0.3f, 1e-6f);
+  }
+  EXPECT_EQ(gb.kd.x[gb.index(1, 4)], 0.0f);           // metal
+  EXPECT_NEAR(gb.kd.x[gb.index(6, 4)], 0.8f, 1e-6f);  // dielectric
 }
 
 TEST_F(Textures, EmissiveIsFactorTimesStrengthTimesTexture) {

@@ -70,7 +70,9 @@ inline PhongCoefficients mapMetallicRoughness(Vec3 base, float metallic, float r
   PhongCoefficients c;
   c.kd = base * (1.0f - m);
   c.ks = glm::mix(Vec3(0.04f), base, m);
-  c.ka = c.kd;
+  // ka = B, not kd: ambient light stands in for the surroundings, which a
+  // metal reflects in its base colour too (SCENES.md "Materials").
+  c.ka = base;
   // rho = 0 would divide by zero; the clamp's upper end is the limit.
   c.shininess = rho4 > 0.0f ? std::clamp(2.0f / rho4 - 2.0f, 1.0f, 2048.0f) : 2048.0f;
   return c;
