@@ -64,8 +64,17 @@ std::string renderHelp() {
 
 output:
   -o, --output OUT.exr     linear float OpenEXR: R,G,B,A plus the AOVs asked for
-  --png OUT.png            sRGB 8-bit display image of the beauty
-  --exposure E             PNG = beauty * 2^E before sRGB encoding (default 0)
+  --png OUT.png            sRGB display image of the beauty: beauty * 2^E, tone
+                           mapped, sRGB encoded (the EXR stays linear)
+  --exposure E|auto        E in stops (default 0); auto maps the log-average
+                           luminance of the covered pixels to 0.18 (the value
+                           chosen is printed and in the stats)
+  --tonemap none|neutral|reinhard|aces
+                           PNG tone mapping (default neutral: Khronos PBR
+                           Neutral, unchanged below 0.76, rolls off brighter
+                           values toward white); none clips at 1; reinhard
+                           c/(1+c); aces the fitted ACES filmic curve
+  --png-bits 8|16          PNG bits per channel (default 8)
   --aov LIST               comma list of z,normal,position,albedo,lightcount (EXR
                            channels Z, N.X/N.Y/N.Z, P.X/P.Y/P.Z, albedo.R/G/B,
                            lightcount.Y)
@@ -172,7 +181,8 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
           "--shading", "--specular", "--blinn-scale", "--ambient", "--aov", "--exposure",
           "--stats", "--toon-bands", "--outline-width", "--scene", "--allow-path",
           "--memory-budget", "--culling", "--lighting-tile", "--heatmap", "--outline-depth",
-          "--outline-normal", "--camera", "--fov", "--look-from", "--look-at"};
+          "--outline-normal", "--camera", "--fov", "--look-from", "--look-at", "--tonemap",
+          "--png-bits"};
       bool known = false;
       for (const std::string& k : kValued) known = known || k == a;
       if (!known) return usage("unknown option '" + a + "'; try 'tessera render --help'");
@@ -253,11 +263,27 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
         if ((a == "--width" || a == "--height") && *n <= 0)
           return usage(a + " must be positive, got " + v);
         if (a == "--threads" && *n <= 0) return usage("--threads must be positive, got " + v);
+      } else if (a == "--exposure" && v == "auto") {
+        o.auto_exposure = true;
       } else if (a == "--blinn-scale" || a == "--exposure") {
         Expected<float> f = parseFloat(a, v);
+        if (!f && a == "--exposure")
+          return usage("--exposure expects a number or auto, got '" + v + "'");
         if (!f) return f.error();
         if (a == "--blinn-scale") s.shading.blinn_scale = *f;
-        if (a == "--exposure") o.exposure = *f;
+        if (a == "--exposure") {
+          o.display.exposure = *f;
+          o.auto_exposure = false;
+        }
+      } else if (a == "--tonemap") {
+        std::optional<Tonemap> op = parseTonemap(v);
+        if (!op)
+          return usage("unknown tone-mapping operator '" + v +
+                       "' (expected none, neutral, reinhard or aces)");
+        o.display.tonemap = *op;
+      } else if (a == "--png-bits") {
+        if (v != "8" && v != "16") return usage("--png-bits expects 8 or 16, got '" + v + "'");
+        o.display.bits = v == "8" ? 8 : 16;
       } else if (a == "--shading") {
         s.variants.clear();
         for (const std::string& name : splitCommas(v)) {

@@ -22,7 +22,10 @@ struct RenderOptions {
   std::optional<std::filesystem::path> heatmap;  // light-count heat map PNG
   RenderSettings settings;
   std::vector<Aov> aovs;
-  float exposure = 0.0f;
+  // The PNGs' display transform: --exposure E, --tonemap, --png-bits.
+  DisplaySettings display;
+  // --exposure auto: display.exposure comes from the frame (autoExposure).
+  bool auto_exposure = false;
   int scene_index = -1;
   // --camera INDEX|NAME: one of the file's cameras (core/gltf_loader.h's
   // selectCamera); "default" sets settings.default_camera instead.

@@ -97,6 +97,13 @@ int runRender(const tessera::cli::RenderOptions& options) {
       std::fprintf(stderr, "warning: %s: %s\n", options.scene.string().c_str(), w.c_str());
   }
 
+  // --exposure auto: from the first variant's image, the same for every PNG.
+  DisplaySettings display = options.display;
+  if (options.auto_exposure && !frame->images.empty()) {
+    display.exposure = autoExposure(frame->images.front().image);
+    if (!options.quiet) std::fprintf(stderr, "exposure auto: %+.3f stops\n", display.exposure);
+  }
+
   t0 = Clock::now();
   const bool several = frame->images.size() > 1;
   for (const VariantImage& vi : frame->images) {
@@ -107,7 +114,7 @@ int runRender(const tessera::cli::RenderOptions& options) {
       return fail(s.error());
     if (options.png) {
       const auto png = several ? cli::variantPath(*options.png, name) : *options.png;
-      if (Status s = writeFramePng(png, vi.image, options.exposure); !s) return fail(s.error());
+      if (Status s = writeFramePng(png, vi.image, display); !s) return fail(s.error());
     }
   }
   if (options.heatmap) {
@@ -117,7 +124,10 @@ int runRender(const tessera::cli::RenderOptions& options) {
   timings.write = msSince(t0);
   timings.total = msSince(t_total);
   if (options.stats) {
-    const std::string json = statsJson(frame->stats, timings, options.scene.string());
+    const DisplayStats display_stats{display.exposure, options.auto_exposure,
+                                     std::string(tonemapName(display.tonemap)), display.bits};
+    const std::string json =
+        statsJson(frame->stats, timings, options.scene.string(), &display_stats);
     if (Status s = writeStatsJson(*options.stats, json); !s) return fail(s.error());
   }
   return 0;

@@ -6,5 +6,6 @@ target_sources(tessera_output PRIVATE
   frame_output.cpp
   png_output.cpp
   stats_file.cpp
+  tonemap.cpp
 )
 target_link_libraries(tessera_output PRIVATE OpenEXR::OpenEXR PNG::PNG)

@@ -55,9 +55,9 @@ Status writeFrameExr(const std::filesystem::path& path, const RgbaImage& beauty,
 }
 
 Status writeFramePng(const std::filesystem::path& path, const RgbaImage& beauty,
-                     float exposure) {
+                     const DisplaySettings& display) {
   return writePng(path, beauty.width, beauty.height, beauty.r.data(), beauty.g.data(),
-                  beauty.b.data(), exposure);
+                  beauty.b.data(), display);
 }
 
 Vec3 heatmapColour(float t) {
@@ -90,7 +90,10 @@ Status writeHeatmapPng(const std::filesystem::path& path, const GBuffer& gb,
     img.g[p] = srgbToLinear(c.y);
     img.b[p] = srgbToLinear(c.z);
   }
-  return writePng(path, img.width, img.height, img.r.data(), img.g.data(), img.b.data(), 0.0f);
+  // No tone mapping: the ramp's colours must come out as they are.
+  DisplaySettings exact;
+  exact.tonemap = Tonemap::None;
+  return writePng(path, img.width, img.height, img.r.data(), img.g.data(), img.b.data(), exact);
 }
 
 }  // namespace tessera

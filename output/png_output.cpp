@@ -1,7 +1,9 @@
-// PNG output: linear RGB x 2^exposure, clamped, sRGB encoded, 8 bits.
+// PNG output: linear RGB x 2^exposure, tone mapped (output/tonemap.h), sRGB
+// encoded, 8 or 16 bits.
 
 #include <png.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csetjmp>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "output/atomic_file.h"
+#include "output/tonemap.h"
 #include <tessera/image_output.h>
 
 namespace tessera {
@@ -23,18 +26,36 @@ struct PngJob {
   int width;
   int height;
   const float* planes[3];
-  float scale;         // 2^exposure
-  unsigned char* row;  // width * 3 bytes, owned by the caller
+  double scale;        // 2^exposure
+  Tonemap tonemap;
+  int bits;            // 8 or 16
+  unsigned char* row;  // width * 3 * bits / 8 bytes, owned by the caller
   int writeErrno;      // errno of the first failed write, 0 if none
   char message[256];   // libpng's error text
   char warning[256];   // its last warning, which often says what the error means
 };
 
-unsigned char encodeValue(float linear, float scale) {
-  float x = linear * scale;
-  if (!(x > 0.0f)) x = 0.0f;  // negatives and NaN
-  if (x > 1.0f) x = 1.0f;
-  return static_cast<unsigned char>(std::lround(255.0 * linearToSrgb(x)));
+// The sRGB transfer function in double: at 16 bits, float's rounding of the
+// encoded value would move some samples by one step.
+double srgbEncode(double x) {
+  return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+}
+
+// One pixel of the row: display transform, sRGB, quantized (16-bit samples
+// big-endian, as PNG stores them).
+void encodePixel(const PngJob& job, std::size_t index, unsigned char* out) {
+  const glm::dvec3 mapped = displayColor(job.tonemap, job.scale, job.planes[0][index],
+                                         job.planes[1][index], job.planes[2][index]);
+  for (int c = 0; c < 3; ++c) {
+    const double encoded = srgbEncode(mapped[c]);
+    if (job.bits == 16) {
+      const long v = std::lround(65535.0 * std::clamp(encoded, 0.0, 1.0));
+      out[2 * c] = static_cast<unsigned char>(v >> 8);
+      out[2 * c + 1] = static_cast<unsigned char>(v & 0xff);
+    } else {
+      out[c] = static_cast<unsigned char>(std::lround(255.0 * std::clamp(encoded, 0.0, 1.0)));
+    }
+  }
 }
 
 void onPngError(png_structp png, png_const_charp message) {
@@ -85,17 +106,16 @@ bool encodePng(PngJob* job) {
   }
   png_set_write_fn(png, job, onPngWrite, onPngFlush);
   png_set_IHDR(png, info, static_cast<png_uint_32>(job->width),
-               static_cast<png_uint_32>(job->height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+               static_cast<png_uint_32>(job->height), job->bits, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_sRGB_gAMA_and_cHRM(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
   png_write_info(png, info);
   const std::size_t width = static_cast<std::size_t>(job->width);
+  const std::size_t pixel_bytes = 3 * static_cast<std::size_t>(job->bits / 8);
   for (int y = 0; y < job->height; ++y) {
     const std::size_t offset = static_cast<std::size_t>(y) * width;
     for (std::size_t x = 0; x < width; ++x) {
-      for (int c = 0; c < 3; ++c) {
-        job->row[3 * x + c] = encodeValue(job->planes[c][offset + x], job->scale);
-      }
+      encodePixel(*job, offset + x, job->row + pixel_bytes * x);
     }
     png_write_row(png, job->row);
   }
@@ -119,7 +139,7 @@ float srgbToLinear(float encoded) {
 }
 
 Status writePng(const std::filesystem::path& path, int width, int height, const float* r,
-                const float* g, const float* b, float exposure) {
+                const float* g, const float* b, const DisplaySettings& display) {
   auto usage = [&](const std::string& problem) {
     return makeError(ErrorKind::Usage, path.string() + ": " + problem);
   };
@@ -128,11 +148,24 @@ Status writePng(const std::filesystem::path& path, int width, int height, const 
                  " is not positive");
   }
   if (r == nullptr || g == nullptr || b == nullptr) return usage("an RGB plane has no data");
-  if (!std::isfinite(exposure)) return usage("exposure is not a finite number");
+  if (!std::isfinite(display.exposure)) return usage("exposure is not a finite number");
+  if (display.bits != 8 && display.bits != 16)
+    return usage("PNG bit depth " + std::to_string(display.bits) + " is not 8 or 16");
+  switch (display.tonemap) {
+    case Tonemap::None:
+    case Tonemap::Neutral:
+    case Tonemap::Reinhard:
+    case Tonemap::Aces:
+      break;
+    default:
+      return usage("unknown tone-mapping operator " +
+                   std::to_string(static_cast<int>(display.tonemap)));
+  }
 
   Expected<AtomicFile> file = AtomicFile::create(path);
   if (!file) return file.error();
-  std::vector<unsigned char> row(3 * static_cast<std::size_t>(width));
+  std::vector<unsigned char> row(3 * static_cast<std::size_t>(display.bits / 8) *
+                                 static_cast<std::size_t>(width));
   PngJob job{};
   job.file = file->stream();
   job.width = width;
@@ -140,7 +173,9 @@ Status writePng(const std::filesystem::path& path, int width, int height, const 
   job.planes[0] = r;
   job.planes[1] = g;
   job.planes[2] = b;
-  job.scale = std::exp2(exposure);
+  job.scale = std::exp2(static_cast<double>(display.exposure));
+  job.tonemap = display.tonemap;
+  job.bits = display.bits;
   job.row = row.data();
   if (!encodePng(&job)) {
     if (job.writeErrno != 0) {

@@ -8,7 +8,7 @@
 namespace tessera {
 
 std::string statsJson(const RenderStats& s, const StageTimings& t,
-                      const std::string& scene_path) {
+                      const std::string& scene_path, const DisplayStats* display) {
   nlohmann::ordered_json j;
   j["scene"] = scene_path;
   j["width"] = s.width;
@@ -34,6 +34,12 @@ std::string statsJson(const RenderStats& s, const StageTimings& t,
                      {"total", t.total}};
   j["gbuffer_detail_ms"] = {{"vertex", s.vertex_ms}, {"bin", s.bin_ms}, {"raster", s.raster_ms}};
   j["lighting_detail_ms"] = {{"culling", s.culling_ms}};
+  if (display) {
+    j["display"] = {{"exposure", display->exposure},
+                    {"exposure_mode", display->auto_exposure ? "auto" : "fixed"},
+                    {"tonemap", display->tonemap},
+                    {"png_bits", display->png_bits}};
+  }
   return j.dump(2) + "\n";
 }
 

@@ -28,6 +28,7 @@
 
 #include "output/atomic_file.h"
 #include <tessera/image_output.h>
+#include <tessera/output.h>
 
 namespace tessera {
 namespace {
@@ -136,6 +137,67 @@ ExrImage readExr(const fs::path& path) {
   in.setFrameBuffer(frame);
   in.readPixels(window.min.y, window.max.y);
   return result;
+}
+
+// The display transform without tone mapping: exposure, clamp, sRGB.
+DisplaySettings clampOnly(float exposure = 0.0f, int bits = 8) {
+  DisplaySettings display;
+  display.exposure = exposure;
+  display.tonemap = Tonemap::None;
+  display.bits = bits;
+  return display;
+}
+
+int expectedSrgb16(double linear) {
+  if (!(linear > 0.0)) linear = 0.0;
+  if (linear > 1.0) linear = 1.0;
+  const double encoded =
+      linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
+  return static_cast<int>(std::lround(65535.0 * encoded));
+}
+
+// A PNG read with libpng's low-level API, samples as stored (16-bit samples
+// not reduced): RGB, row 0 first.
+struct PngSamples {
+  int width = 0, height = 0, bit_depth = 0, color_type = -1;
+  bool srgb = false;
+  std::vector<int> samples;
+};
+
+PngSamples readPngSamples(const fs::path& path) {
+  PngSamples out;
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) {
+    ADD_FAILURE() << "cannot open " << path;
+    return out;
+  }
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    std::fclose(file);
+    ADD_FAILURE() << "libpng failed on " << path;
+    return PngSamples{};
+  }
+  png_init_io(png, file);
+  png_read_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  out.width = static_cast<int>(png_get_image_width(png, info));
+  out.height = static_cast<int>(png_get_image_height(png, info));
+  out.bit_depth = png_get_bit_depth(png, info);
+  out.color_type = png_get_color_type(png, info);
+  int intent = 0;
+  out.srgb = png_get_sRGB(png, info, &intent) != 0;
+  png_bytepp rows = png_get_rows(png, info);
+  const int bytes = out.bit_depth / 8;
+  for (int y = 0; y < out.height; ++y) {
+    for (int i = 0; i < 3 * out.width; ++i) {
+      const png_bytep v = rows[y] + static_cast<std::ptrdiff_t>(i) * bytes;
+      out.samples.push_back(bytes == 2 ? (v[0] << 8) | v[1] : v[0]);
+    }
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  std::fclose(file);
+  return out;
 }
 
 bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
@@ -265,7 +327,8 @@ TEST_F(ImageOutputPng, GradientIsSrgbEncodedEightBitRgb) {
     }
   }
   const fs::path path = dir_ / "gradient.png";
-  const Status status = writePng(path, kWidth, kHeight, r.data(), g.data(), b.data());
+  const Status status =
+      writePng(path, kWidth, kHeight, r.data(), g.data(), b.data(), clampOnly());
   ASSERT_TRUE(status.ok()) << status.error().message;
 
   // IHDR straight from the bytes: bit depth 8, colour type 2 (RGB).
@@ -294,7 +357,8 @@ TEST_F(ImageOutputPng, ExposureScalesByPowerOfTwo) {
   for (int x = 0; x < kWidth; ++x) v.push_back(0.3f * static_cast<float>(x) / (kWidth - 1));
   for (const float exposure : {-2.0f, -0.5f, 1.0f, 1.5f}) {
     const fs::path path = dir_ / "exposed.png";
-    ASSERT_TRUE(writePng(path, kWidth, 1, v.data(), v.data(), v.data(), exposure).ok());
+    ASSERT_TRUE(
+        writePng(path, kWidth, 1, v.data(), v.data(), v.data(), clampOnly(exposure)).ok());
     const Rgb8Image image = readPng(path);
     ASSERT_EQ(image.pixels.size(), 3u * kWidth);
     for (int x = 0; x < kWidth; ++x) {
@@ -308,12 +372,114 @@ TEST_F(ImageOutputPng, OutOfRangeAndNanClampToBlackOrWhite) {
   const std::vector<float> r = {-1.0f, kNan, kInf, -kInf, 2.0f, 1.0f};
   const std::vector<float> zero(r.size(), 0.0f);
   const fs::path path = dir_ / "clamp.png";
-  ASSERT_TRUE(writePng(path, static_cast<int>(r.size()), 1, r.data(), zero.data(), zero.data())
+  const std::vector<int> expected = {0, 0, 255, 0, 255, 255};
+  ASSERT_TRUE(writePng(path, static_cast<int>(r.size()), 1, r.data(), zero.data(), zero.data(),
+                       clampOnly())
                   .ok());
   const Rgb8Image image = readPng(path);
-  const std::vector<int> expected = {0, 0, 255, 0, 255, 255};
   ASSERT_EQ(image.pixels.size(), 3 * r.size());
   for (std::size_t i = 0; i < r.size(); ++i) EXPECT_EQ(image.pixels[3 * i], expected[i]) << i;
+  // Every operator takes negatives and NaN to black and infinity to white
+  // (a lone infinite red channel: the neutral operator's white, not NaN).
+  for (const Tonemap op : {Tonemap::Neutral, Tonemap::Reinhard, Tonemap::Aces}) {
+    DisplaySettings display;
+    display.tonemap = op;
+    const std::vector<float> special = {-1.0f, kNan, kInf, -kInf};
+    ASSERT_TRUE(writePng(path, 4, 1, special.data(), zero.data(), zero.data(), display).ok());
+    const Rgb8Image mapped = readPng(path);
+    ASSERT_EQ(mapped.pixels.size(), 12u);
+    for (int i : {0, 1, 3}) {
+      EXPECT_EQ(mapped.pixels[3 * i], 0) << tonemapName(op) << " " << i;
+    }
+    EXPECT_EQ(mapped.pixels[3 * 2], 255) << tonemapName(op);
+    if (op == Tonemap::Neutral) {
+      // Fully desaturated at infinity: white.
+      EXPECT_EQ(mapped.pixels[3 * 2 + 1], 255);
+      EXPECT_EQ(mapped.pixels[3 * 2 + 2], 255);
+    }
+  }
+}
+
+// The default display transform is the neutral operator: identity below its
+// start of compression (0.76), compressed above.
+TEST_F(ImageOutputPng, DefaultIsNeutralToneMapping) {
+  // 0.5 and 0.7 are below the start; 0.9 grey maps to its compressed peak
+  //   pn = 1 - 0.24^2 / (0.9 + 1 - 1.52) = 1 - 0.0576 / 0.38 = 0.848421...
+  // (grey stays grey: g blends pn with pn); 4 grey: 1 - 0.0576 / 3.48.
+  const std::vector<float> v = {0.5f, 0.7f, 0.9f, 4.0f};
+  const std::vector<double> expected = {0.5, 0.7, 1.0 - 0.0576 / 0.38, 1.0 - 0.0576 / 3.48};
+  const fs::path path = dir_ / "neutral.png";
+  ASSERT_TRUE(writePng(path, 4, 1, v.data(), v.data(), v.data()).ok());
+  const Rgb8Image image = readPng(path);
+  ASSERT_EQ(image.pixels.size(), 12u);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(image.pixels[3 * i + c], expectedSrgb8(expected[i])) << i << " " << c;
+    }
+  }
+  // The same through writeFramePng's default.
+  RgbaImage frame(4, 1);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    frame.r[i] = frame.g[i] = frame.b[i] = v[i];
+    frame.a[i] = 1.0f;
+  }
+  const fs::path framed = dir_ / "frame.png";
+  ASSERT_TRUE(writeFramePng(framed, frame).ok());
+  EXPECT_EQ(readBytes(framed), readBytes(path));
+}
+
+TEST_F(ImageOutputPng, SixteenBitRoundTripsThroughLibpng) {
+  constexpr int kWidth = 1024;
+  constexpr int kHeight = 2;
+  std::vector<float> r, g, b;
+  for (int y = 0; y < kHeight; ++y) {
+    for (int x = 0; x < kWidth; ++x) {
+      const float t = static_cast<float>(x) / (kWidth - 1);
+      r.push_back(t);
+      g.push_back(t * t * 0.01f);  // the linear toe, where 8 bits band
+      b.push_back(y == 0 ? 1.0f - t : 2.0f * t);  // above 1: clamped
+    }
+  }
+  const fs::path path = dir_ / "deep.png";
+  ASSERT_TRUE(writePng(path, kWidth, kHeight, r.data(), g.data(), b.data(), clampOnly(0, 16)).ok());
+  const std::string bytes = readBytes(path);
+  ASSERT_GT(bytes.size(), 26u);
+  EXPECT_EQ(static_cast<int>(bytes[24]), 16);  // IHDR bit depth
+  EXPECT_EQ(static_cast<int>(bytes[25]), 2);   // RGB
+
+  const PngSamples image = readPngSamples(path);
+  ASSERT_EQ(image.width, kWidth);
+  ASSERT_EQ(image.height, kHeight);
+  EXPECT_EQ(image.bit_depth, 16);
+  EXPECT_EQ(image.color_type, PNG_COLOR_TYPE_RGB);
+  EXPECT_TRUE(image.srgb);
+  ASSERT_EQ(image.samples.size(), 3u * r.size());
+  std::vector<int> distinct_g;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    ASSERT_EQ(image.samples[3 * i + 0], expectedSrgb16(r[i])) << "pixel " << i;
+    ASSERT_EQ(image.samples[3 * i + 1], expectedSrgb16(g[i])) << "pixel " << i;
+    ASSERT_EQ(image.samples[3 * i + 2], expectedSrgb16(b[i])) << "pixel " << i;
+    if (i < kWidth) distinct_g.push_back(image.samples[3 * i + 1]);
+  }
+  EXPECT_EQ(image.samples[3 * (kWidth - 1)], 65535);
+  // 16 bits resolve the toe that 8 bits flatten into a few steps.
+  std::sort(distinct_g.begin(), distinct_g.end());
+  const auto unique16 = std::unique(distinct_g.begin(), distinct_g.end()) - distinct_g.begin();
+  std::vector<int> eight;
+  for (int x = 0; x < kWidth; ++x) eight.push_back(expectedSrgb8(g[x]));
+  std::sort(eight.begin(), eight.end());
+  const auto unique8 = std::unique(eight.begin(), eight.end()) - eight.begin();
+  EXPECT_GT(unique16, 4 * unique8);
+
+  // The 8-bit file of the same planes holds the same values to 8 bits.
+  const fs::path shallow = dir_ / "shallow.png";
+  ASSERT_TRUE(writePng(shallow, kWidth, kHeight, r.data(), g.data(), b.data(), clampOnly()).ok());
+  const PngSamples eight_bit = readPngSamples(shallow);
+  ASSERT_EQ(eight_bit.bit_depth, 8);
+  ASSERT_EQ(eight_bit.samples.size(), image.samples.size());
+  for (std::size_t i = 0; i < image.samples.size(); ++i) {
+    ASSERT_NEAR(eight_bit.samples[i], image.samples[i] / 257.0, 0.5 + 1.0 / 257) << i;
+  }
 }
 
 TEST_F(ImageOutputPng, InvalidArgumentsAreUsageErrorsAndTouchNoFile) {
@@ -325,8 +491,15 @@ TEST_F(ImageOutputPng, InvalidArgumentsAreUsageErrorsAndTouchNoFile) {
       [&] { return writePng(path, 0, 2, p, p, p); },
       [&] { return writePng(path, 2, -2, p, p, p); },
       [&] { return writePng(path, 2, 2, p, nullptr, p); },
-      [&] { return writePng(path, 2, 2, p, p, p, kNan); },
-      [&] { return writePng(path, 2, 2, p, p, p, kInf); },
+      [&] { return writePng(path, 2, 2, p, p, p, clampOnly(kNan)); },
+      [&] { return writePng(path, 2, 2, p, p, p, clampOnly(kInf)); },
+      [&] { return writePng(path, 2, 2, p, p, p, clampOnly(0.0f, 12)); },
+      [&] { return writePng(path, 2, 2, p, p, p, clampOnly(0.0f, 0)); },
+      [&] {
+        DisplaySettings display;
+        display.tonemap = static_cast<Tonemap>(17);
+        return writePng(path, 2, 2, p, p, p, display);
+      },
   };
   for (std::size_t i = 0; i < writes.size(); ++i) {
     const Status status = writes[i]();

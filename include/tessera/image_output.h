@@ -1,5 +1,5 @@
 // Writing frames to disk: OpenEXR (linear float, beauty plus AOV channels)
-// and PNG (sRGB 8-bit display image).
+// and PNG (display image: exposed, tone mapped, sRGB, 8 or 16 bits).
 //
 // Every writer writes to a temporary file in the target folder and renames
 // it into place only when the whole file was written, so a failed write
@@ -7,7 +7,9 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <tessera/error.h>
@@ -25,10 +27,33 @@ struct ImageChannel {
 Status writeExr(const std::filesystem::path& path, int width, int height,
                 const std::vector<ImageChannel>& channels);
 
-// Writes an 8-bit sRGB PNG of linear RGB planes scaled by 2^exposure
-// (SHADING.md "Output"); values are clamped to [0, 1] after scaling.
+// Tone-mapping operators for display images (SHADING.md "Output"):
+//   None      clamp to [0, 1]
+//   Neutral   Khronos PBR Neutral: the identity up to 0.76 (its start of
+//             compression), then a smooth roll-off toward white that
+//             desaturates; the default
+//   Reinhard  c / (1 + c) per channel
+//   Aces      the fitted ACES filmic curve (Narkowicz 2015) per channel
+enum class Tonemap { None, Neutral, Reinhard, Aces };
+
+// none, neutral, reinhard, aces
+std::optional<Tonemap> parseTonemap(std::string_view name);
+std::string_view tonemapName(Tonemap op);
+
+// How a linear image becomes a display image, per pixel:
+//   stored = quantize(srgb(tonemap(linear * 2^exposure)))
+// with negatives and NaN taken as 0. EXRs never see these settings.
+struct DisplaySettings {
+  float exposure = 0.0f;               // stops (finite); see autoExposure in <tessera/output.h>
+  Tonemap tonemap = Tonemap::Neutral;  // operator
+  int bits = 8;                        // 8 or 16 bits per channel
+};
+
+// Writes an sRGB PNG (RGB, 8 or 16 bits, sRGB chunk) of linear RGB planes
+// through `display`'s transform. A bad size, a missing plane, a non-finite
+// exposure or a bit depth other than 8 or 16 is a usage error.
 Status writePng(const std::filesystem::path& path, int width, int height, const float* r,
-                const float* g, const float* b, float exposure = 0.0f);
+                const float* g, const float* b, const DisplaySettings& display = {});
 
 // sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
 float linearToSrgb(float linear);

@@ -12,6 +12,7 @@
 #include <tessera/image.h>
 #include <tessera/math.h>
 #include <tessera/gbuffer.h>
+#include <tessera/image_output.h>
 
 namespace tessera {
 
@@ -49,7 +50,17 @@ Status checkOutputPath(const std::filesystem::path& path);
 // every output file.
 Status writeStatsJson(const std::filesystem::path& path, const std::string& json);
 
+// The beauty as a display image (<tessera/image_output.h>'s writePng); by
+// default exposure 0, the neutral operator, 8 bits.
 Status writeFramePng(const std::filesystem::path& path, const RgbaImage& beauty,
-                     float exposure);
+                     const DisplaySettings& display = {});
+
+// Automatic exposure (SHADING.md "Output"): the exposure E, in stops, whose
+// 2^E maps the log-average luminance of the covered pixels (alpha > 0) to
+// middle grey 0.18:
+//   Y = 0.2126 R + 0.7152 G + 0.0722 B,  L = exp(mean ln(Y + 1e-4)),  E = log2(0.18 / L).
+// Background pixels (alpha 0) do not count, nor do pixels with a non-finite Y;
+// negative Y counts as 0. 0 when no pixel counts.
+float autoExposure(const RgbaImage& image);
 
 }  // namespace tessera
