@@ -2,7 +2,11 @@
 // documented ones and renders a G-buffer that holds together: some coverage,
 // finite attributes, unit normals, the textures decoded. Skipped, with the
 // reason printed, when ../shared is absent (a fresh clone).
+#include <png.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -10,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <tessera/gltf.h>
+#include <tessera/output.h>
 #include <tessera/renderer.h>
 
 namespace tessera {
@@ -100,6 +105,65 @@ TEST_P(SampleModels, LoadsAndRendersAConsistentGBuffer) {
   }
   // Every model is framed by its camera or the default framing: it is seen.
   EXPECT_GT(covered, gb.pixelCount() / 50) << "covered " << covered;
+}
+
+// Models exempt from the display check below, with the reason.
+const char* displayExemption(const std::string& path) {
+  // GdxSpotLightTest: a thin slab (its "Cube") lit only by one narrow spot
+  // light from above, and no camera: SCENES.md's default view looks along -Z
+  // at the slab edge-on, which the light never reaches, so the frame is black
+  // (the README's gallery views it with --look-from 4,9,7).
+  if (path.find("spotLightTest") != std::string::npos)
+    return "its one spot light reaches nothing the default view sees (the slab edge-on)";
+  return nullptr;
+}
+
+// Issue 16: with default options (exposure 0, the neutral operator, 8 bits),
+// the PNG a model gives is neither blown out nor black. Over the covered
+// pixels, at most 1% may be clipped white (255 in every channel) and the
+// mean display value (channels / 255) must reach 0.02.
+TEST_P(SampleModels, DefaultDisplayImageIsNeitherClippedNorDark) {
+  if (const char* reason = displayExemption(GetParam().path)) GTEST_SKIP() << "exempt: " << reason;
+  Expected<LoadedScene> loaded = loadGltf(path_);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  RenderSettings settings;
+  settings.width = 640;
+  settings.height = 360;
+  settings.threads = 2;
+  Expected<Frame> frame = render(loaded->scene, settings);
+  ASSERT_TRUE(frame.ok()) << frame.error().message;
+  const fs::path png = fs::temp_directory_path() /
+                       ("tessera-display-" + std::to_string(::getpid()) + "-" +
+                        fs::path(GetParam().path).stem().string() + ".png");
+  ASSERT_TRUE(writeFramePng(png, *frame->image(ShadingVariant::Phong)).ok());
+
+  // Read back as a viewer would: 8-bit RGB.
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  ASSERT_TRUE(png_image_begin_read_from_file(&image, png.c_str())) << image.message;
+  image.format = PNG_FORMAT_RGB;
+  std::vector<png_byte> rgb(PNG_IMAGE_SIZE(image));
+  ASSERT_TRUE(png_image_finish_read(&image, nullptr, rgb.data(), 0, nullptr)) << image.message;
+  fs::remove(png);
+  const GBuffer& gb = frame->gbuffer;
+  ASSERT_EQ(rgb.size(), 3 * gb.pixelCount());
+
+  size_t covered = 0, white = 0;
+  double sum = 0.0;
+  for (size_t p = 0; p < gb.pixelCount(); ++p) {
+    if (!isCovered(gb.visibility[p])) continue;
+    ++covered;
+    const png_byte* px = &rgb[3 * p];
+    if (px[0] == 255 && px[1] == 255 && px[2] == 255) ++white;
+    sum += (double(px[0]) + double(px[1]) + double(px[2])) / (3.0 * 255.0);
+  }
+  ASSERT_GT(covered, 0u);
+  const double clipped = double(white) / double(covered);
+  const double mean = sum / double(covered);
+  std::printf("%s: %zu covered pixels, %.3f%% clipped white, mean display value %.4f\n",
+              GetParam().path, covered, 100.0 * clipped, mean);
+  EXPECT_LE(clipped, 0.01) << GetParam().path;
+  EXPECT_GE(mean, 0.02) << GetParam().path;
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedAssets, SampleModels, ::testing::ValuesIn(kModels),
