@@ -85,7 +85,7 @@ inline void copyRun(const Plane<float>& plane, size_t p, int length, float* dst)
 // Shades one tile with the SIMD kernels and writes every pixel of it
 // (background: transparent black, no lights). Returns the covered pixels.
 uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const LightSet& lights,
-                       const LightSoA& soa, const ShadingSettings& settings,
+                       const LightSoA& soa, const ShadingSettings& settings, bool toon,
                        const LightingOptions& options, int x0, int y0, int x1, int y1,
                        const uint32_t* ids, size_t count, TileScratch& s, RgbaImage& out,
                        Plane<float>* light_count) {
@@ -160,7 +160,8 @@ uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const Light
     const float eye[3] = {camera.eye.x, camera.eye.y, camera.eye.z};
     tileViewVectors(options.isa, eye, in);
   }
-  const KernelOptions ko{settings.specular, lights.ambient_mode == AmbientMode::OpenGL};
+  const KernelOptions ko{settings.specular, lights.ambient_mode == AmbientMode::OpenGL, toon,
+                         settings.toon.bands, settings.toon.specular_threshold};
   shadeTileKernel(options.isa, ko, in, soa, ids, count, s.out);
   const float ambient[3] = {lights.ambient.x, lights.ambient.y, lights.ambient.z};
   composeTile(options.isa, ambient, m, s.out, padded, s.colour);
@@ -224,9 +225,9 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
     const int x1 = std::min(gb.width, x0 + grid.tile), y1 = std::min(gb.height, y0 + grid.tile);
     const uint32_t* ids = lists.begin(tile);
     const size_t count = lists.count(tile);
-    if (!toon && options.path == LightingPath::Simd) {
+    if (options.path == LightingPath::Simd) {
       const ScopedFlushDenormals no_denormals;  // core/denormals.h: 2x in the kernel
-      const uint64_t tile_covered = shadeTileSimd(gb, camera, lights, soa, settings, options, x0,
+      const uint64_t tile_covered = shadeTileSimd(gb, camera, lights, soa, settings, toon, options, x0,
                                                   y0, x1, y1, ids, count, tileScratch(), out,
                                                   light_count);
       covered += tile_covered;

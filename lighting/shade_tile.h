@@ -4,7 +4,8 @@
 // streams the lights over it and returns, per pixel, the sums
 //   D = sum_i w_i max(l.n, 0) Ld_i,   S = sum_i w_i S_i Ls_i,   A = sum_i w_i La_i
 // with w_i = f_att spot; the caller forms ke + ka (La + A) + kd D + ks S.
-// A is only summed in the OpenGL ambient mode.
+// A is only summed in the OpenGL ambient mode. With KernelOptions::toon the
+// factors are the toon variant's (quantized diffuse, thresholded specular).
 //
 // Powers use a fast exp2(log2) (lighting/fast_pow.h): relative error of
 // pow below 1e-5 wherever it exceeds 1e-3, for exponents up to 8192; the
@@ -12,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "lighting/kernel_isa.h"
 #include "lighting/light_soa.h"
@@ -60,6 +62,10 @@ LightSoAView viewOf(const LightSoA& soa);
 struct KernelOptions {
   SpecularModel specular = SpecularModel::Phong;
   bool gl_ambient = false;
+  // The toon variant's quantized factors (ToonSettings' bands and threshold).
+  bool toon = false;
+  int toon_bands = 4;
+  float toon_specular_threshold = 0.5f;
 };
 
 // Lights lights[0..light_count) (indices into soa) over in.count pixels.

@@ -22,13 +22,26 @@ namespace {
 // U vectors of pixels are shaded together: their dependency chains (the
 // pow is ~45 dependent operations) are independent, so the core overlaps
 // them. U = 1 ran latency-bound at about one instruction per cycle.
-template <bool kBlinn, bool kGlAmbient>
-void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint32_t* lights,
-                   size_t light_count, TileShadingOutput& out) {
+//
+// kToon: the toon variant's factors (shadePointToon, lighting/shade_point.h):
+// the diffuse factor l.n in (0, 1) quantized to floor(l.n bands) / (bands - 1)
+// (one band: 1 wherever lit), and the specular factor 1 where it reaches the
+// threshold, else 0.
+template <bool kBlinn, bool kGlAmbient, bool kToon>
+void shadeTileImpl(const KernelOptions& options, const TileShadingInput& in,
+                   const LightSoAView& L, const uint32_t* lights, size_t light_count,
+                   TileShadingOutput& out) {
   using F = typename V::F;
   using M = typename V::M;
   constexpr int U = V::kWidth == 1 ? 4 : 2;
   const F zero = V::set1(0.0f), one = V::set1(1.0f), two = V::set1(2.0f);
+  const int bands = options.toon_bands;
+  const F toon_bands = V::set1(float(bands));
+  const F toon_top = V::set1(float(bands - 1));
+  const F toon_step = V::set1(bands > 1 ? 1.0f / float(bands - 1) : 1.0f);
+  const F toon_threshold = V::set1(options.toon_specular_threshold);
+  // A threshold at or below 0 lights the specular even where l.n <= 0.
+  const bool toon_unlit_specular = kToon && !(options.toon_specular_threshold > 0.0f);
   for (int i0 = 0; i0 < in.count; i0 += U * V::kWidth) {
     F dr[U], dg[U], db[U], sr[U], sg[U], sb[U], ar[U], ag[U], ab[U];
     for (int u = 0; u < U; ++u) {
@@ -135,11 +148,21 @@ void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint
         lit[u] = V::gt(l_dot_n[u], zero);
         any_lit = any_lit || V::any(lit[u]);
       }
-      if (!any_lit) continue;
+      if (!any_lit && !toon_unlit_specular) continue;
       const F ld_r = V::set1(Lj[LightSoA::kLdR]), ld_g = V::set1(Lj[LightSoA::kLdG]), ld_b = V::set1(Lj[LightSoA::kLdB]);
       const F ls_r = V::set1(Lj[LightSoA::kLsR]), ls_g = V::set1(Lj[LightSoA::kLsG]), ls_b = V::set1(Lj[LightSoA::kLsB]);
       for (int u = 0; u < U; ++u) {
-        const F wd = weight[u] * V::max(l_dot_n[u], zero);
+        F diffuse = V::max(l_dot_n[u], zero);
+        if constexpr (kToon) {
+          if (bands <= 1) {
+            diffuse = V::select(lit[u], one, zero);
+          } else {
+            const F level = V::min(V::floor(l_dot_n[u] * toon_bands), toon_top);
+            diffuse = V::select(lit[u], V::min(level * toon_step, one), zero);
+            diffuse = V::select(V::le(one, l_dot_n[u]), one, diffuse);
+          }
+        }
+        const F wd = weight[u] * diffuse;
         dr[u] = V::fma(wd, ld_r, dr[u]);
         dg[u] = V::fma(wd, ld_g, dg[u]);
         db[u] = V::fma(wd, ld_b, db[u]);
@@ -153,8 +176,8 @@ void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint
         } else {
           base = V::fma(two * l_dot_n[u], n_dot_v[u], -l_dot_v);  // r.v, r = 2(l.n)n - l
         }
-        const F spec =
-            V::select(lit[u], fastPow<V>(V::min(V::max(base, zero), one), alpha[u]), zero);
+        F spec = V::select(lit[u], fastPow<V>(V::min(V::max(base, zero), one), alpha[u]), zero);
+        if constexpr (kToon) spec = V::select(V::le(toon_threshold, spec), one, zero);
         const F ws = weight[u] * spec;
         sr[u] = V::fma(ws, ls_r, sr[u]);
         sg[u] = V::fma(ws, ls_g, sg[u]);
@@ -181,14 +204,22 @@ void shadeTileImpl(const TileShadingInput& in, const LightSoAView& L, const uint
 void shadeTile(const KernelOptions& options, const TileShadingInput& in, const LightSoAView& L,
                const uint32_t* lights, size_t light_count, TileShadingOutput& out) {
   const bool blinn = options.specular == SpecularModel::BlinnPhong;
-  if (blinn && options.gl_ambient) {
-    shadeTileImpl<true, true>(in, L, lights, light_count, out);
-  } else if (blinn) {
-    shadeTileImpl<true, false>(in, L, lights, light_count, out);
-  } else if (options.gl_ambient) {
-    shadeTileImpl<false, true>(in, L, lights, light_count, out);
+  const auto run = [&](auto toon) {
+    constexpr bool kToon = decltype(toon)::value;
+    if (blinn && options.gl_ambient) {
+      shadeTileImpl<true, true, kToon>(options, in, L, lights, light_count, out);
+    } else if (blinn) {
+      shadeTileImpl<true, false, kToon>(options, in, L, lights, light_count, out);
+    } else if (options.gl_ambient) {
+      shadeTileImpl<false, true, kToon>(options, in, L, lights, light_count, out);
+    } else {
+      shadeTileImpl<false, false, kToon>(options, in, L, lights, light_count, out);
+    }
+  };
+  if (options.toon) {
+    run(std::true_type{});
   } else {
-    shadeTileImpl<false, false>(in, L, lights, light_count, out);
+    run(std::false_type{});
   }
 }
 

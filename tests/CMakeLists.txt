@@ -23,6 +23,7 @@ add_executable(tessera_tests
   test_shading_variants.cpp
   test_textures.cpp
   test_tile_bounds.cpp
+  test_toon_kernel.cpp
   test_tonemap.cpp
   test_reference_frames.cpp
   reference/camera_rays.cpp
