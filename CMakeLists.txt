@@ -7,6 +7,7 @@ string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" TESSERA_TOP_L
 option(TESSERA_BUILD_APP "Build the tessera command-line tool" ${TESSERA_TOP_LEVEL})
 option(TESSERA_BUILD_TESTS "Build the unit tests" ${TESSERA_TOP_LEVEL})
 option(TESSERA_BUILD_BENCH "Build the Google Benchmark programs" ${TESSERA_TOP_LEVEL})
+option(TESSERA_BUILD_PYTHON "Build the tessera Python module (skipped when pybind11 or NumPy is missing)" ${TESSERA_TOP_LEVEL})
 option(TESSERA_INSTALL "Generate the install target" ${TESSERA_TOP_LEVEL})
 # Robustness builds (.ci/run uses them in their own build folders):
 #   TESSERA_SANITIZE  -fsanitize= list for every Tessera target and what
@@ -96,6 +97,10 @@ endif()
 
 if(TESSERA_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+
+if(TESSERA_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(TESSERA_INSTALL)
