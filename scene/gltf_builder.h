@@ -1,0 +1,159 @@
+// The glTF loader's inside (scene/gltf_*.cpp): the SceneBuilder that turns
+// one parsed tinygltf::Model into a Scene, and the helpers its parts share.
+// One file per concern: gltf_loader.cpp (reading files, tinygltf, the
+// entry points), gltf_validate.cpp (indices, accessors, images, extensions),
+// gltf_accessors.cpp (typed reads of buffer data), gltf_materials.cpp
+// (materials and textures), gltf_nodes.cpp (hierarchy, meshes, instances),
+// gltf_lights_cameras.cpp (KHR_lights_punctual and cameras).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <tiny_gltf.h>
+
+#include <tessera/gltf.h>
+
+#include "scene/image_decode.h"
+#include "scene/path_policy.h"
+
+namespace tessera::gltf {
+
+using tinygltf::Value;
+
+inline std::string indexed(const std::string& array, size_t index) {
+  return array + "[" + std::to_string(index) + "]";
+}
+
+// What one load may read and hold; tinygltf's FsCallbacks and image loader
+// get it as user data. The first refusal is kept so that the error reported
+// is ours (the policy's reason), not tinygltf's "File not found".
+struct LoadContext {
+  std::string file;  // the scene file, for messages
+  const PathPolicy* policy = nullptr;
+  std::string base;  // the folder given to tinygltf, absolute, ending in '/'
+  uint64_t max_file_bytes = 0;
+  uint64_t budget_left = 0;
+  uint64_t max_image_pixels = 0;
+  std::optional<Error> refusal;
+
+  void refuse(ErrorKind kind, const std::string& problem) {
+    if (!refusal) refusal = makeError(kind, file + ": " + problem);
+  }
+};
+
+// tinygltf's image loader: checks an image's size from its header without
+// decoding it (decoding waits until a material uses it).
+bool checkImageWithoutDecoding(tinygltf::Image* image, const int index, std::string* err,
+                               std::string* warn, int req_width, int req_height,
+                               const unsigned char* bytes, int size, void* user);
+// Width and height from a PNG or JPEG header; nullopt for anything else.
+std::optional<std::pair<uint32_t, uint32_t>> imageDimensions(const unsigned char* p, size_t n);
+
+// SCENES.md's metallic-roughness mapping into a Material.
+Material fromMetallicRoughness(Vec3 base, double metallic, double roughness, Vec3 emission);
+
+// Finite once stored as float (the Scene's type): a double past FLT_MAX
+// would turn into Inf, and converting it is undefined behaviour besides.
+inline bool finiteFloat(double x) {
+  return std::isfinite(x) && std::abs(x) <= static_cast<double>(std::numeric_limits<float>::max());
+}
+
+inline bool finite(const glm::dmat4& m) {
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (!finiteFloat(m[c][r])) return false;
+  return true;
+}
+
+// Which accessor shapes and component types a use accepts (glTF 2.0 3.7.2).
+// Vec3Float: POSITION and NORMAL; Tangent: TANGENT (VEC4); Color: COLOR_0
+// (VEC3 or VEC4, read as 4 components, alpha 1 for VEC3).
+enum class AccessorUse { Vec3Float, TexCoord, Index, Tangent, Color };
+
+// Components per element of a use (3 for Vec3Float, 2 for TexCoord, ...).
+int componentCount(AccessorUse use);
+
+// Turns one parsed tinygltf::Model into a Scene. One instance per load; it
+// holds the state of that load only.
+class SceneBuilder {
+ public:
+  SceneBuilder(std::string file, const tinygltf::Model& model, std::vector<std::string>& warnings,
+               uint64_t max_image_pixels, uint64_t& budget_left)
+      : file_(std::move(file)),
+        model_(model),
+        warnings_(warnings),
+        max_image_pixels_(max_image_pixels),
+        budget_left_(budget_left) {}
+
+  Status build(const LoadOptions& options, const std::string& fallback_name, Scene& scene);
+
+ private:
+  Error fail(const std::string& problem) const {
+    return makeError(ErrorKind::Scene, file_ + ": " + problem);
+  }
+  void warn(const std::string& problem) { warnings_.push_back(file_ + ": " + problem); }
+
+  Status checkAsset() const;
+  Status checkIndices() const;
+  Status checkAccessors() const;
+  Status checkImages() const;
+  Status checkExtensions();
+  Status convertMaterials();
+  Status convertMaterial(size_t index, Material& out);
+  uint32_t defaultMaterial();
+  Status checkHierarchy();
+  Status localMatrix(size_t node_index, glm::dmat4& out) const;
+  Status visitNode(size_t node_index, const glm::dmat4& world);
+  Status instancesOf(size_t mesh_index, const glm::dmat4& world);
+  Status buildMesh(size_t mesh_index, size_t primitive_index, Mesh& out);
+  Status addLight(size_t node_index, const glm::dmat4& world);
+  Status setCamera(size_t node_index, const glm::dmat4& world);
+  Status makeCamera(size_t node_index, const glm::dmat4& world, Camera& camera) const;
+  Status textureRef(const tinygltf::TextureInfo& info, const std::string& path, ColorSpace space,
+                    TextureRef& out);
+  Status textureRef(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
+                    const std::string& path, ColorSpace space, TextureRef& out);
+  Status textureOf(size_t texture_index, ColorSpace space, int32_t& out);
+  Status decodedImage(size_t image_index, const DecodedImage*& out);
+
+  template <class T>
+  Status readAccessor(int index, const std::string& user, AccessorUse use, std::vector<T>& out,
+                      size_t& count) const;
+  Status viewBytes(int view_index, size_t offset, size_t count, size_t element_size,
+                   bool use_view_stride, const std::string& who, const unsigned char*& data,
+                   size_t& stride) const;
+
+  Status phongObject(const Value& extras, const std::string& path, const Value*& phong) const;
+  Status readTriple(const Value& phong, const char* key, const std::string& path,
+                    std::optional<Vec3>& out) const;
+  Status readNumber(const Value& phong, const char* key, const std::string& path,
+                    std::optional<double>& out) const;
+
+  std::string file_;
+  const tinygltf::Model& model_;
+  std::vector<std::string>& warnings_;
+  uint64_t max_image_pixels_;
+  uint64_t& budget_left_;
+  bool quantized_ = false;  // KHR_mesh_quantization is used
+  Scene scene_;
+  // Decoded once per image; one Texture (mip chain) per image and colour space.
+  std::vector<std::optional<DecodedImage>> images_;
+  std::vector<std::array<int32_t, 2>> texture_of_image_;
+  std::vector<std::pair<int, glm::dmat4>> camera_nodes_;
+  // Per glTF mesh and primitive: -2 not built yet, -1 skipped, else the index
+  // in scene_.meshes, so a primitive used by several nodes is stored once.
+  std::vector<std::vector<int>> mesh_cache_;
+  std::vector<bool> mode_warned_;
+  std::optional<uint32_t> default_material_;
+  int camera_node_ = -1;
+  glm::dmat4 camera_world_{1.0};
+};
+
+}  // namespace tessera::gltf
