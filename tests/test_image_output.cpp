@@ -22,6 +22,7 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -164,23 +165,30 @@ struct PngSamples {
   std::vector<int> samples;
 };
 
+// The libpng part of readPngSamples: no C++ object lives in this frame,
+// which libpng's errors longjmp back to.
+bool decodePng(std::FILE* file, png_structp png, png_infop info) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_init_io(png, file);
+  png_read_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+  return true;
+}
+
 PngSamples readPngSamples(const fs::path& path) {
   PngSamples out;
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"),
+                                                       &std::fclose);
+  if (!file) {
     ADD_FAILURE() << "cannot open " << path;
     return out;
   }
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png_create_info_struct(png);
-  if (setjmp(png_jmpbuf(png))) {
+  if (!decodePng(file.get(), png, info)) {
     png_destroy_read_struct(&png, &info, nullptr);
-    std::fclose(file);
     ADD_FAILURE() << "libpng failed on " << path;
-    return PngSamples{};
+    return out;
   }
-  png_init_io(png, file);
-  png_read_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
   out.width = static_cast<int>(png_get_image_width(png, info));
   out.height = static_cast<int>(png_get_image_height(png, info));
   out.bit_depth = png_get_bit_depth(png, info);
@@ -196,7 +204,6 @@ PngSamples readPngSamples(const fs::path& path) {
     }
   }
   png_destroy_read_struct(&png, &info, nullptr);
-  std::fclose(file);
   return out;
 }
 
