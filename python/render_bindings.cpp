@@ -8,6 +8,7 @@
 // of two frames and reuses one only when nothing else refers to it).
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <mutex>
@@ -16,6 +17,8 @@
 #include <shared_mutex>
 #include <string>
 #include <vector>
+
+#include <sys/mman.h>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -115,23 +118,44 @@ py::array planeView(const py::object& owner, const T* data, int height, int widt
   return a;
 }
 
+// Memory for an interleaved array: 2 MiB aligned and marked for transparent
+// huge pages when large, as Tessera's planes are (<tessera/plane.h>): on the
+// virtual machines we measure on, faulting 33 MB in 4 KiB pages costs more
+// than the copy itself.
+float* allocateInterleaved(size_t bytes) {
+  constexpr size_t kHuge = size_t(2) << 20;
+  const bool huge = bytes >= kHuge;
+  const size_t align = huge ? kHuge : 64;
+  void* p = std::aligned_alloc(align, (bytes + align - 1) / align * align);
+  if (!p) throw std::bad_alloc();
+#ifdef MADV_HUGEPAGE
+  if (huge) madvise(p, bytes, MADV_HUGEPAGE);
+#endif
+  return static_cast<float*>(p);
+}
+
 // H x W x C float32, the planes interleaved (one copy, in parallel, GIL
-// released), read-only like the views.
+// released), read-only like the views; the array owns its memory.
 py::array interleave(const std::vector<const float*>& planes, int height, int width) {
   const size_t c = planes.size();
-  py::array_t<float> out({size_t(height), size_t(width), c});
-  float* dst = out.mutable_data();
+  const size_t bytes = size_t(height) * size_t(width) * c * sizeof(float);
+  float* dst = allocateInterleaved(std::max<size_t>(bytes, 1));
+  py::capsule owner(dst, [](void* p) { std::free(p); });
   {
     py::gil_scoped_release release;
     tbb::parallel_for(0, height, [&](int y) {
       const size_t row = size_t(y) * size_t(width);
       float* d = dst + row * c;
       for (size_t k = 0; k < c; ++k) {
-        const float* s = planes[k] + row;
-        for (int x = 0; x < width; ++x) d[size_t(x) * c + k] = s[x];
+        const float* src = planes[k] + row;
+        for (int x = 0; x < width; ++x) d[size_t(x) * c + k] = src[x];
       }
     });
   }
+  py::array out(py::dtype::of<float>(), {py::ssize_t(height), py::ssize_t(width), py::ssize_t(c)},
+                {py::ssize_t(width * c * sizeof(float)), py::ssize_t(c * sizeof(float)),
+                 py::ssize_t(sizeof(float))},
+                dst, owner);
   py::detail::array_proxy(out.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return out;
 }
@@ -200,9 +224,12 @@ py::array variantArray(const py::object& self, const std::optional<std::string>&
   });
 }
 
+// Made anew each time, never cached on the frame: the views' base is the
+// Frame, so a cached dict would be a reference cycle (Frame -> dict -> view
+// -> Frame) that keeps every frame alive.
 py::dict gbufferDict(const py::object& self) {
   FrameHolder& f = self.cast<FrameHolder&>();
-  py::object d = cached(f, "gbuffer", [&] {
+  {
     const tessera::GBuffer& g = f.frame->gbuffer;
     const int h = f.height(), w = f.width();
     py::dict out;
@@ -224,9 +251,8 @@ py::dict gbufferDict(const py::object& self) {
     add3("ke", g.ke, rgb);
     out["shininess"] = planeView(self, g.shininess.data(), h, w);
     if (g.gouraud.x.size() == g.pixelCount() && g.pixelCount() > 0) add3("gouraud", g.gouraud, rgb);
-    return py::object(out);
-  });
-  return py::dict(d);  // a new dict of the same views: the caller may change it freely
+    return out;
+  }
 }
 
 // ---- the renderer ----
@@ -268,7 +294,7 @@ struct ScopedRender {  // a render in flight on the scene, with the GIL held at 
   ~ScopedRender() { --h.renders_in_flight; }
 };
 
-py::object render(const py::object& renderer_obj, const SceneRef& scene, const py::object& width,
+std::shared_ptr<FrameHolder> render(const py::object& renderer_obj, const SceneRef& scene, const py::object& width,
                   const py::object& height, const py::object& camera, double time,
                   const py::object& variants, const std::string& specular,
                   const std::string& culling, const py::object& aovs, const py::object& threads,
@@ -369,9 +395,13 @@ py::object render(const py::object& renderer_obj, const SceneRef& scene, const p
         // No edit can run (renders_in_flight), and no other render of this
         // scene sees the swap (the mutex is held alone).
         std::unique_lock<std::shared_mutex> scene_lock(scene->camera_mutex);
-        std::swap(sc.camera, override_camera);
+        struct Swap {  // the scene's own camera back in place, whatever happens
+          std::optional<tessera::Camera>& a;
+          std::optional<tessera::Camera>& b;
+          Swap(std::optional<tessera::Camera>& x, std::optional<tessera::Camera>& y) : a(x), b(y) { std::swap(a, b); }
+          ~Swap() { std::swap(a, b); }
+        } swap(sc.camera, override_camera);
         status = r.renderer.render(sc, s, *target, {nullptr, &r.cancel});
-        std::swap(sc.camera, override_camera);
       } else {
         std::shared_lock<std::shared_mutex> scene_lock(scene->camera_mutex);
         status = r.renderer.render(sc, s, *target, {nullptr, &r.cancel});
@@ -399,7 +429,7 @@ py::object render(const py::object& renderer_obj, const SceneRef& scene, const p
   f->scene_path = scene->path;
   f->load_ms = scene->load_ms;
   f->render_ms = render_ms;
-  return py::cast(f);
+  return f;
 }
 
 }  // namespace
@@ -506,8 +536,8 @@ void bindRender(py::module_& m) {
       "    ka.r/g/b, kd.r/g/b, ks.r/g/b, ke.r/g/b       float32 material per pixel\n"
       "    shininess    float32\n"
       "    gouraud.r/g/b  float32, only when the gouraud variant was rendered\n"
-      "A new dict each time, of the same (cached) views. primitive_id() and\n"
-      "back_face() decode visibility.");
+      "A new dict each time (about 30 us), of views of the same memory.\n"
+      "primitive_id() and back_face() decode visibility.");
   frame.def(
       "primitive_id",
       [](const FrameHolder& f) {
@@ -579,10 +609,17 @@ void bindRender(py::module_& m) {
       "world_to_clip", [](const FrameHolder& f) { return fromMat4(f.frame->camera.world_to_clip); },
       "4x4 float32: view_to_clip @ world_to_view.");
   frame.def("__repr__", [](const FrameHolder& f) {
-    std::string v;
-    for (const tessera::VariantImage& vi : f.frame->images)
-      v += (v.empty() ? "" : ",") + std::string(tessera::variantName(vi.variant));
-    return "<tessera.Frame " + std::to_string(f.width()) + "x" + std::to_string(f.height()) + " " + v + ">";
+    // Appended piecewise: GCC 12's -Wrestrict misfires on a chain of operator+.
+    std::string out = "<tessera.Frame ";
+    out += std::to_string(f.width());
+    out += 'x';
+    out += std::to_string(f.height());
+    for (size_t i = 0; i < f.frame->images.size(); ++i) {
+      out += i ? ',' : ' ';
+      out += tessera::variantName(f.frame->images[i].variant);
+    }
+    out += '>';
+    return out;
   });
 
   py::class_<PyRenderer> renderer(

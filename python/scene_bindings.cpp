@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <shared_mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -75,6 +76,18 @@ struct Element {
     return v[index];
   }
   const T& get() const { return ref(); }
+  // Held while reading the scene's camera: a render with a camera of its
+  // own swaps it for the render's duration (render_bindings.cpp).
+  std::shared_lock<std::shared_mutex> readLock() const {
+    if constexpr (std::is_same_v<T, Camera>) {
+      if (holder && index == kActiveCamera) return std::shared_lock<std::shared_mutex>(holder->camera_mutex);
+    }
+    return {};
+  }
+  T value() const {
+    auto lock = readLock();
+    return ref();
+  }
   T& edit() const {
     if (holder) holder->checkEditable();
     return ref();
@@ -142,20 +155,24 @@ float positiveRange(const py::handle& v, const char* what) {
 template <class T, class Get, class Set>
 void property(py::class_<Element<T>>& c, const char* name, Get get, Set set, const char* doc) {
   c.def_property(
-      name, [get](const Element<T>& e) { return get(e.get()); },
+      name,
+      [get](const Element<T>& e) {
+        auto lock = e.readLock();
+        return get(e.get());
+      },
       [set](const Element<T>& e, const py::object& v) { set(e.edit(), v); }, doc);
 }
 
 template <class T>
 void commonElementMethods(py::class_<Element<T>>& c) {
-  c.def("copy", [](const Element<T>& e) { return Element<T>::standalone(e.get()); },
+  c.def("copy", [](const Element<T>& e) { return Element<T>::standalone(e.value()); },
         "A free-standing copy (edits to it do not reach any scene).");
   c.def_property_readonly(
       "in_scene", [](const Element<T>& e) { return bool(e.holder); },
       "True when this object is an element of a scene (edits change the scene).");
-  c.def("__copy__", [](const Element<T>& e) { return Element<T>::standalone(e.get()); });
+  c.def("__copy__", [](const Element<T>& e) { return Element<T>::standalone(e.value()); });
   c.def("__deepcopy__",
-        [](const Element<T>& e, py::dict) { return Element<T>::standalone(e.get()); });
+        [](const Element<T>& e, py::dict) { return Element<T>::standalone(e.value()); });
 }
 
 // kwargs become attribute assignments, so a constructor takes every property.
@@ -381,17 +398,17 @@ void bindCamera(py::module_& m) {
       "The camera node's world matrix, 4x4 float32 with m[row, col] (a copy; assign\n"
       "a new matrix to change it). No scale expected.");
   c.def_property_readonly(
-      "eye", [](const PyCamera& e) { return fromVec3(e.get().eye()); }, "World-space position.");
+      "eye", [](const PyCamera& e) { return fromVec3(e.value().eye()); }, "World-space position.");
   c.def_property_readonly(
-      "forward", [](const PyCamera& e) { return fromVec3(e.get().forward()); },
+      "forward", [](const PyCamera& e) { return fromVec3(e.value().forward()); },
       "Unit view direction (-Z of camera_to_world).");
   c.def_property_readonly(
-      "up", [](const PyCamera& e) { return fromVec3(e.get().up()); }, "Unit up (+Y).");
+      "up", [](const PyCamera& e) { return fromVec3(e.value().up()); }, "Unit up (+Y).");
   c.def_property_readonly(
-      "right", [](const PyCamera& e) { return fromVec3(e.get().right()); }, "Unit right (+X).");
+      "right", [](const PyCamera& e) { return fromVec3(e.value().right()); }, "Unit right (+X).");
   commonElementMethods(c);
   c.def("__repr__", [](const PyCamera& e) {
-    const Camera& k = e.get();
+    const Camera k = e.value();
     return "<tessera.Camera " +
            std::string(k.projection == tessera::ProjectionType::Perspective ? "perspective"
                                                                              : "orthographic") +
@@ -533,14 +550,14 @@ void bindList(py::module_& m, const char* name, const char* doc, bool removable)
         "The scene's element i (edits change the scene).");
   c.def("__setitem__",
         [](const L& l, py::ssize_t i, const Element<T>& value) {
-          const T copy = value.get();
+          const T copy = value.value();
           l.holder->checkEditable();
           l.vec()[l.normalize(i)] = copy;
         },
         "Replaces element i by a copy of the value.");
   c.def("append",
         [](const L& l, const Element<T>& value) {
-          const T copy = value.get();
+          const T copy = value.value();
           l.holder->checkEditable();
           l.vec().push_back(copy);
           if constexpr (std::is_same_v<T, Camera>) l.holder->scene.camera_indices.push_back(-1);
@@ -759,7 +776,7 @@ uint64_t budgetBytes(const py::object& mb, const char* what) {
 
 std::optional<Camera> cameraValue(const py::handle& value) {
   if (!py::isinstance<PyCamera>(value)) return std::nullopt;
-  return value.cast<PyCamera>().get();
+  return value.cast<PyCamera>().value();
 }
 
 py::object cameraObject(const Camera& camera) { return py::cast(PyCamera::standalone(camera)); }
@@ -828,7 +845,7 @@ void bindScene(py::module_& m) {
         std::optional<Camera> cam;
         if (!v.is_none()) {
           if (!py::isinstance<PyCamera>(v)) usage("scene.camera expects a tessera.Camera or None");
-          cam = v.cast<PyCamera>().get();
+          cam = v.cast<PyCamera>().value();
         }
         h->checkEditable();
         h->scene.camera = std::move(cam);
@@ -898,8 +915,9 @@ void bindScene(py::module_& m) {
       "argument and the light, and adds nothing.");
   scene.def(
       "copy",
-      [](const SceneHolder& h) {
+      [](SceneHolder& h) {
         auto c = std::make_shared<SceneHolder>();
+        std::shared_lock<std::shared_mutex> lock(h.camera_mutex);  // see Element::readLock
         c->scene = h.scene;  // textures are shared pointers: no texel copied
         c->warnings = h.warnings;
         c->path = h.path;

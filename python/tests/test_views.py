@@ -115,3 +115,22 @@ def test_renderer_reuses_the_buffers_of_dropped_frames(scene):
     # And the images of a reused frame are those of a fresh one.
     fresh = render(tessera.Renderer(2), scene)
     assert np.array_equal(frame.beauty, fresh.beauty)
+
+
+def test_a_frame_used_every_way_is_freed_when_dropped(scene):
+    """No reference cycle keeps a frame alive: after every accessor, dropping
+    the Frame and its arrays frees its buffers for the next render."""
+    renderer = tessera.Renderer(2)
+    a = render(renderer, scene)
+    b = render(renderer, scene)
+    pa = address(a.channel("R"))
+    for use in (lambda f: f.gbuffer, lambda f: f.beauty, lambda f: f.aov("normal"), lambda f: f.aov("depth"),
+                lambda f: f.stats, lambda f: f.channel("Z"), lambda f: f.variant("phong"),
+                lambda f: f.light_count, lambda f: f.primitive_id(), lambda f: f.camera,
+                lambda f: f.warnings):
+        use(a)
+    del a
+    gc.collect()
+    c = render(renderer, scene)
+    assert address(c.channel("R")) == pa
+    assert b.width == 96
