@@ -13,7 +13,7 @@ import tessera
 @pytest.fixture(scope="module")
 def heavy_scene(default_scene_path):
     """The default scene with 10,000 more point lights: with culling="none"
-    every pixel evaluates all of them (about a second at 640x360)."""
+    every pixel evaluates all of them (0.5-1 s at 960x540 on two cores)."""
     s = tessera.load(default_scene_path)
     rng = np.random.default_rng(0)
     s.add_lights("point", rng.uniform(-4, 4, (10_000, 3)) + [0, 3, 0], intensities=0.001)
@@ -36,7 +36,7 @@ def render_in_thread(renderer, scene, result, **kw):
 def test_another_thread_runs_while_a_frame_renders(heavy_scene):
     renderer = tessera.Renderer(2)
     result = {}
-    t = render_in_thread(renderer, heavy_scene, result, width=640, height=360, culling="none")
+    t = render_in_thread(renderer, heavy_scene, result, width=960, height=540, culling="none")
     ticks = []
     while t.is_alive():
         ticks.append(time.perf_counter())
@@ -59,7 +59,8 @@ def test_a_render_can_be_cancelled_and_edits_wait_for_it(heavy_scene):
     # Two lit variants: the renderer looks at the cancel flag between stages
     # (today not inside the lighting pass), so the cancel during the first
     # variant stops the frame before the second.
-    t = render_in_thread(renderer, heavy_scene, result, width=1280, height=720, culling="none",
+    # 1920x1080: the first variant takes seconds, so the cancel lands in it.
+    t = render_in_thread(renderer, heavy_scene, result, width=1920, height=1080, culling="none",
                          variants=("phong", "toon"))
     time.sleep(0.3)
     assert t.is_alive(), "the render finished before it could be cancelled"
