@@ -42,7 +42,7 @@ endfunction()
 set(TESSERA_PUBLIC_HEADER_LAYER
   error=core math=core plane=core image=core
   camera=scene light=scene material=scene texture=scene scene=scene frame_camera=scene
-  gltf=scene
+  gltf=scene animation=scene
   gbuffer=gbuffer
   shading=lighting
   renderer=render progress=render stats=render

@@ -169,6 +169,7 @@ struct Renderer::State {
   GBufferPass gbuffer_pass;
   LightingPass lighting_pass;
   std::vector<Light> lights;  // the scene's, or the default rig
+  Scene posed;  // animation (issue 14): the scene posed at RenderSettings::time, reused
 
   tbb::task_arena& arenaFor(int threads) {
     if (!arena || arena_threads != threads) {
@@ -188,9 +189,18 @@ Renderer& Renderer::operator=(Renderer&&) noexcept = default;
 
 int Renderer::threads() const { return state_->default_threads; }
 
-Status Renderer::render(const Scene& scene, const RenderSettings& settings, Frame& frame,
+Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Frame& frame,
                         const RenderControl& control) {
   if (Status s = validateSettings(settings); !s) return s;
+  // Animation (issue 14): an animated scene is drawn posed at settings.time;
+  // everything below draws `scene`, the pose or the scene as given.
+  const Scene* drawn = &unposed;
+  if (sceneIsAnimated(unposed)) {
+    if (Status s = poseScene(unposed, settings.time, settings.animation, state_->posed); !s)
+      return s;
+    drawn = &state_->posed;
+  }
+  const Scene& scene = *drawn;
   if (Status s = validateScene(scene); !s) return s;
   if (Status s = checkFrameBudget(scene, settings, ""); !s) return s;
 

@@ -3,14 +3,17 @@ tessera_layer(scene DEPENDS core)
 target_sources(tessera_scene PRIVATE
   frame_camera.cpp
   gltf_accessors.cpp
+  gltf_animation.cpp
   gltf_lights_cameras.cpp
   gltf_loader.cpp
   gltf_materials.cpp
   gltf_nodes.cpp
+  gltf_skins.cpp
   gltf_validate.cpp
   image_decode.cpp
   mesh_normals.cpp
   path_policy.cpp
+  pose.cpp
   texture.cpp
   texture_tangents.cpp
 )

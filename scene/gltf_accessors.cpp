@@ -19,6 +19,12 @@ int componentCount(AccessorUse use) {
     case AccessorUse::Index: return 1;
     case AccessorUse::Tangent: return 4;
     case AccessorUse::Color: return 4;
+    case AccessorUse::KeyTimes: return 1;
+    case AccessorUse::KeyRotation: return 4;
+    case AccessorUse::KeyWeights: return 1;
+    case AccessorUse::InverseBind: return 16;
+    case AccessorUse::Joints: return 4;
+    case AccessorUse::JointWeights: return 4;
   }
   return 1;
 }
@@ -30,6 +36,12 @@ int expectedType(AccessorUse use) {
     case AccessorUse::Index: return TINYGLTF_TYPE_SCALAR;
     case AccessorUse::Tangent: return TINYGLTF_TYPE_VEC4;
     case AccessorUse::Color: return TINYGLTF_TYPE_VEC4;
+    case AccessorUse::KeyTimes: return TINYGLTF_TYPE_SCALAR;
+    case AccessorUse::KeyRotation: return TINYGLTF_TYPE_VEC4;
+    case AccessorUse::KeyWeights: return TINYGLTF_TYPE_SCALAR;
+    case AccessorUse::InverseBind: return TINYGLTF_TYPE_MAT4;
+    case AccessorUse::Joints: return TINYGLTF_TYPE_VEC4;
+    case AccessorUse::JointWeights: return TINYGLTF_TYPE_VEC4;
   }
   return TINYGLTF_TYPE_SCALAR;
 }
@@ -71,6 +83,12 @@ bool componentTypeAllowed(AccessorUse use, int component_type, bool normalized,
       return component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
              component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
              component_type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    case AccessorUse::KeyTimes:
+    case AccessorUse::InverseBind: return is_float;
+    case AccessorUse::KeyRotation:
+    case AccessorUse::KeyWeights: return is_float || (normalized && small_int);
+    case AccessorUse::Joints: return unsigned_small && !normalized;
+    case AccessorUse::JointWeights: return is_float || (normalized && unsigned_small);
   }
   return false;
 }
@@ -86,6 +104,12 @@ const char* allowedComponentTypes(AccessorUse use) {
              "KHR_mesh_quantization)";
     case AccessorUse::Color: return "FLOAT, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT";
     case AccessorUse::Index: return "UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT";
+    case AccessorUse::KeyTimes:
+    case AccessorUse::InverseBind: return "FLOAT (5126)";
+    case AccessorUse::KeyRotation:
+    case AccessorUse::KeyWeights: return "FLOAT, or a normalized 8/16-bit integer";
+    case AccessorUse::Joints: return "UNSIGNED_BYTE or UNSIGNED_SHORT (not normalized)";
+    case AccessorUse::JointWeights: return "FLOAT, or normalized UNSIGNED_BYTE or UNSIGNED_SHORT";
   }
   return "";
 }

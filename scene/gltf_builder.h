@@ -4,7 +4,9 @@
 // entry points), gltf_validate.cpp (indices, accessors, images, extensions),
 // gltf_accessors.cpp (typed reads of buffer data), gltf_materials.cpp
 // (materials and textures), gltf_nodes.cpp (hierarchy, meshes, instances),
-// gltf_lights_cameras.cpp (KHR_lights_punctual and cameras).
+// gltf_lights_cameras.cpp (KHR_lights_punctual and cameras), gltf_skins.cpp
+// (the node hierarchy kept for animation, skins, morph targets, joints and
+// weights), gltf_animation.cpp (animations).
 #pragma once
 
 #include <array>
@@ -74,8 +76,16 @@ inline bool finite(const glm::dmat4& m) {
 
 // Which accessor shapes and component types a use accepts (glTF 2.0 3.7.2).
 // Vec3Float: POSITION and NORMAL; Tangent: TANGENT (VEC4); Color: COLOR_0
-// (VEC3 or VEC4, read as 4 components, alpha 1 for VEC3).
-enum class AccessorUse { Vec3Float, TexCoord, Index, Tangent, Color };
+// (VEC3 or VEC4, read as 4 components, alpha 1 for VEC3). Animation and
+// skins (glTF 2.0 3.7.2.1, 3.8, 3.11): KeyTimes (SCALAR FLOAT sampler input),
+// KeyRotation (VEC4 FLOAT or normalized 8/16-bit), KeyWeights (SCALAR FLOAT
+// or normalized 8/16-bit), InverseBind (MAT4 FLOAT), Joints (VEC4
+// UNSIGNED_BYTE or UNSIGNED_SHORT), JointWeights (VEC4 FLOAT or normalized
+// UNSIGNED_BYTE or UNSIGNED_SHORT).
+enum class AccessorUse {
+  Vec3Float, TexCoord, Index, Tangent, Color,
+  KeyTimes, KeyRotation, KeyWeights, InverseBind, Joints, JointWeights
+};
 
 // Components per element of a use (3 for Vec3Float, 2 for TexCoord, ...).
 int componentCount(AccessorUse use);
@@ -113,6 +123,13 @@ class SceneBuilder {
   Status visitNode(size_t node_index, const glm::dmat4& world);
   Status instancesOf(size_t mesh_index, const glm::dmat4& world);
   Status buildMesh(size_t mesh_index, size_t primitive_index, Mesh& out);
+  // Animation (gltf_skins.cpp, gltf_animation.cpp; animation.h).
+  Status readMorphAndSkin(size_t mesh_index, size_t primitive_index, Mesh& out);
+  Status buildHierarchy(const std::vector<int>& roots);
+  Status convertSkins();
+  Status convertAnimations();
+  Status checkAnimationExtensions() const;
+  size_t morphTargetCount(size_t mesh_index) const;
   Status addLight(size_t node_index, const glm::dmat4& world);
   Status setCamera(size_t node_index, const glm::dmat4& world);
   Status makeCamera(size_t node_index, const glm::dmat4& world, Camera& camera) const;
@@ -153,6 +170,8 @@ class SceneBuilder {
   std::vector<bool> mode_warned_;
   std::optional<uint32_t> default_material_;
   int camera_node_ = -1;
+  // Per node, filled by visitNode: the instances and lights it placed.
+  std::vector<std::vector<uint32_t>> node_instances_, node_lights_;
   glm::dmat4 camera_world_{1.0};
 };
 

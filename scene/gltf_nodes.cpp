@@ -154,6 +154,9 @@ Status SceneBuilder::buildMesh(size_t mesh_index, size_t primitive_index, Mesh& 
     }
   }
 
+  // Animation: morph targets, JOINTS_n / WEIGHTS_n (gltf_skins.cpp).
+  if (Status s = readMorphAndSkin(mesh_index, primitive_index, out); !s.ok()) return s;
+
   if (primitive.indices >= 0) {
     const std::string indices_path = path + ".indices";
     size_t count = 0;
@@ -233,7 +236,10 @@ Status SceneBuilder::visitNode(size_t node_index, const glm::dmat4& world) {
     if (static_cast<size_t>(node.mesh) >= model_.meshes.size())
       return fail(path + ".mesh refers to mesh " + std::to_string(node.mesh) +
                   ", which does not exist");
+    const size_t first = scene_.instances.size();
     if (Status s = instancesOf(static_cast<size_t>(node.mesh), world); !s.ok()) return s;
+    for (size_t i = first; i < scene_.instances.size(); ++i)
+      node_instances_[node_index].push_back(static_cast<uint32_t>(i));  // for animation
   }
   if (node.camera >= 0) {
     if (static_cast<size_t>(node.camera) >= model_.cameras.size())
@@ -247,7 +253,11 @@ Status SceneBuilder::visitNode(size_t node_index, const glm::dmat4& world) {
     }
     camera_nodes_.emplace_back(static_cast<int>(node_index), world);
   }
-  return addLight(node_index, world);
+  const size_t first_light = scene_.lights.size();
+  if (Status s = addLight(node_index, world); !s.ok()) return s;
+  for (size_t i = first_light; i < scene_.lights.size(); ++i)
+    node_lights_[node_index].push_back(static_cast<uint32_t>(i));  // for animation
+  return {};
 }
 
 Status SceneBuilder::build(const LoadOptions& options, const std::string& fallback_name,
@@ -257,6 +267,7 @@ Status SceneBuilder::build(const LoadOptions& options, const std::string& fallba
   if (Status s = checkAccessors(); !s.ok()) return s;
   if (Status s = checkImages(); !s.ok()) return s;
   if (Status s = checkExtensions(); !s.ok()) return s;
+  if (Status s = checkAnimationExtensions(); !s.ok()) return s;
   if (Status s = convertMaterials(); !s.ok()) return s;
   if (Status s = checkHierarchy(); !s.ok()) return s;
 
@@ -299,6 +310,8 @@ Status SceneBuilder::build(const LoadOptions& options, const std::string& fallba
 
   mesh_cache_.assign(model_.meshes.size(), {});
   mode_warned_.assign(model_.meshes.size(), false);
+  node_instances_.assign(model_.nodes.size(), {});
+  node_lights_.assign(model_.nodes.size(), {});
   // Depth first, children in file order; iterative so deep chains cannot
   // exhaust the stack.
   std::vector<std::pair<int, glm::dmat4>> stack;
@@ -326,6 +339,10 @@ Status SceneBuilder::build(const LoadOptions& options, const std::string& fallba
   if (camera_node_ >= 0) {
     if (Status s = setCamera(static_cast<size_t>(camera_node_), camera_world_); !s.ok()) return s;
   }
+  // Animation (gltf_skins.cpp, gltf_animation.cpp): the hierarchy, skins, animations.
+  if (Status s = buildHierarchy(roots); !s.ok()) return s;
+  if (Status s = convertSkins(); !s.ok()) return s;
+  if (Status s = convertAnimations(); !s.ok()) return s;
   scene = std::move(scene_);
   return {};
 }

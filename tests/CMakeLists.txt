@@ -1,6 +1,8 @@
 include(GoogleTest)
 
 add_executable(tessera_tests
+  test_animation.cpp
+  test_animation_gltf.cpp
   test_bad_input.cpp
   test_cli.cpp
   test_clip.cpp

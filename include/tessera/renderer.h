@@ -63,6 +63,11 @@ struct RenderSettings {
   std::optional<float> fov;       // yfov in radians, in (0, pi); the distance follows it
   std::optional<Vec3> look_from;  // eye (default: the framing's)
   std::optional<Vec3> look_at;    // target (default: the bounding box's centre)
+  // Animation (<tessera/animation.h>): a scene with animations is drawn posed
+  // (poseScene) at `time` seconds with the animations `animation` selects;
+  // the pose depends only on the time, never on the frames drawn before.
+  double time = 0.0;
+  AnimationSelection animation;
 };
 
 // Progress and cancellation for one render; both optional, both outlive it.

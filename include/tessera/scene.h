@@ -3,12 +3,14 @@
 // instances, so a mesh used by many nodes is stored once.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include <tessera/animation.h>
 #include <tessera/camera.h>
 #include <tessera/light.h>
 #include <tessera/material.h>
@@ -31,6 +33,16 @@ struct Mesh {
   std::vector<Vec4> tangents;
   std::vector<uint32_t> indices;  // three per triangle, counter-clockwise front faces
   uint32_t material = 0;  // index into Scene::materials
+
+  // Animation data (animation.h), drawn only through poseScene; the vertices
+  // above are the unmorphed, unskinned bind pose.
+  std::vector<MorphTarget> morph_targets;  // glTF primitive targets, in file order
+  std::vector<float> morph_weights;        // the glTF mesh's default weights, or empty
+  // JOINTS_0/WEIGHTS_0 and JOINTS_1/WEIGHTS_1 (up to 8 influences): per
+  // vertex, indices into the skin's joints and their weights (normalized at
+  // load to sum to 1); each pair empty or one per position.
+  std::vector<std::array<uint16_t, 4>> joints0, joints1;
+  std::vector<Vec4> joint_weights0, joint_weights1;
 
   size_t triangleCount() const { return indices.size() / 3; }
 };
@@ -56,6 +68,15 @@ struct Scene {
   std::vector<int> camera_indices;  // glTF cameras[] index of each of cameras
   // Decoded images with their mip chains, shared: copying a Scene copies pointers.
   std::vector<std::shared_ptr<const Texture>> textures;
+
+  // Animation (animation.h): the hierarchy the data above was flattened
+  // from (every node of the file, in file order), the roots of the scene
+  // drawn, the file's animations and skins. Empty for a scene built in code
+  // without them; poseScene draws them at a time.
+  std::vector<Node> nodes;
+  std::vector<uint32_t> root_nodes;
+  std::vector<Animation> animations;
+  std::vector<Skin> skins;
 
   size_t triangleCount() const {
     size_t n = 0;

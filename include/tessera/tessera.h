@@ -1,6 +1,7 @@
 // Tessera's whole public API in one include.
 #pragma once
 
+#include <tessera/animation.h>
 #include <tessera/camera.h>
 #include <tessera/error.h>
 #include <tessera/frame_camera.h>
