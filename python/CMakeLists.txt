@@ -26,8 +26,8 @@ if(NOT Python3_FOUND OR NOT Python3_NumPy_FOUND)
                  "apt-get install python3-dev python3-numpy)")
   return()
 endif()
-# pybind11 finds its Python through Python3_EXECUTABLE, the same interpreter.
-set(PYBIND11_FINDPYTHON ON)
+# With Python3 found first, pybind11 builds for that same interpreter (its
+# FindPython mode): the module's suffix and headers are /usr/bin/python3's.
 find_package(pybind11 CONFIG QUIET)
 if(NOT pybind11_FOUND)
   message(STATUS "Python module: skipped (no pybind11; apt-get install pybind11-dev)")
