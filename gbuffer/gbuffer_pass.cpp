@@ -62,6 +62,14 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
   // One task per tile (grain 1): tiles are uneven, so let oneTBB balance them.
   tbb::parallel_for(0, grid.tileCount(), [&](int tile) {
     raster::BusyScope busy(&clock);
+    const raster::TileRect rect = raster::tileRect(grid, tile);
+    if (!settings.only.empty() &&
+        !settings.only.intersects(PixelRect{rect.x0, rect.y0, rect.x1, rect.y1})) {
+      raster::clearTile(rect, gbuffer);  // then the resolve writes the empty values
+      raster::resolveTile(geometry, camera, rect, gbuffer,
+                          settings.isa == raster::RasterIsa::Avx512);
+      return;
+    }
     {
       raster::BusyScope walk(&walk_clock);
       fragments.fetch_add(

@@ -5,6 +5,8 @@
 
 #include <cstdint>
 
+#include <tessera/image.h>
+
 #include <tessera/frame_camera.h>
 #include "gbuffer/bin.h"
 #include "gbuffer/frame_geometry.h"
@@ -15,6 +17,9 @@ namespace tessera {
 
 struct RasterSettings {
   int tile_size = 64;
+  // Tiles that do not meet this rectangle are cleared to the empty values
+  // instead of rasterized (a region render); empty: every tile.
+  PixelRect only{};
   bool gouraud = false;  // resolve the vertex-lit colours (FrameGeometry::vertex_colour_*)
   // The tile walk: the widest SIMD kernel by default; every choice writes the
   // same bits. Avx512 also resolves with the SIMD resolve kernel (the others

@@ -220,6 +220,17 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
   }
   Expected<ImageSize> size = resolveImageSize(settings.width, settings.height, &camera);
   if (!size) return size.error();
+  const PixelRect whole{0, 0, size->width, size->height};
+  if (settings.region) {
+    const PixelRect& r = *settings.region;
+    if (r.empty() || r.x0 < 0 || r.y0 < 0 || r.x1 > size->width || r.y1 > size->height)
+      return makeError(ErrorKind::Usage,
+                       "region " + std::to_string(r.x0) + "," + std::to_string(r.y0) + "," +
+                           std::to_string(r.x1) + "," + std::to_string(r.y1) +
+                           " is empty or not inside the " + std::to_string(size->width) + "x" +
+                           std::to_string(size->height) + " image");
+  }
+  frame.region = settings.region.value_or(whole);
   frame.camera = makeFrameCamera(camera, size->width, size->height);
 
   State& state = *state_;
@@ -275,8 +286,16 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
     {
       StageScope stage(progress, "gbuffer");
       clock.restart();
-      const GBufferPassStats gs = state.gbuffer_pass.render(
-          state.geometry, frame.camera, RasterSettings{settings.tile_size, gouraud}, frame.gbuffer);
+      RasterSettings raster{settings.tile_size, PixelRect{}, gouraud};
+      if (settings.region) {
+        // Grown by the toon outlines' reach, so the pixels at the region's
+        // edge see the same neighbours as in the full frame.
+        const int m = settings.shading.toon.outline_width + 1;
+        const PixelRect& r = *settings.region;
+        raster.only = PixelRect{r.x0 - m, r.y0 - m, r.x1 + m, r.y1 + m};
+      }
+      const GBufferPassStats gs =
+          state.gbuffer_pass.render(state.geometry, frame.camera, raster, frame.gbuffer);
       st.gbuffer_ms = st.vertex_ms + clock.ms();
       st.bin_ms = gs.bin_ms;
       st.raster_ms = gs.raster_ms;

@@ -354,3 +354,83 @@ TEST(Renderer, FiftyFramesAt1080pKeepResidentMemoryFlat) {
 
 }  // namespace
 }  // namespace tessera
+
+namespace tessera {
+namespace {
+
+// A region render equals the full render inside the region, bit for bit, in
+// every plane and variant; outside it, tiles are rendered as in the full
+// frame or empty, and empty farther than a tile from the region.
+TEST(Renderer, ARegionEqualsTheFullFrameInsideItAndIsEmptyOutside) {
+  const Scene scene = loadRoom();
+  RenderSettings s;
+  s.width = 211;
+  s.height = 127;
+  s.variants = {ShadingVariant::Phong, ShadingVariant::Toon, ShadingVariant::Flat,
+                ShadingVariant::Gouraud};
+  s.light_count = true;
+  Renderer renderer(2);
+  for (int tile : {64, 24}) {
+    s.tile_size = tile;
+    s.region.reset();
+    const Frame full = freshRender(scene, s);
+    ASSERT_EQ(full.region, (PixelRect{0, 0, 211, 127}));
+    // Odd corners, a tile-aligned block (its edges where outlines meet
+    // cleared tiles without the margin), a single pixel, the whole frame.
+    for (const PixelRect r : {PixelRect{37, 11, 150, 90}, PixelRect{64, 0, 128, 64},
+                              PixelRect{105, 63, 106, 64}, PixelRect{0, 0, 211, 127}}) {
+      s.region = r;
+      Frame part;
+      ASSERT_TRUE(renderer.render(scene, s, part));
+      EXPECT_EQ(part.region, r);
+      const std::string what = "tile " + std::to_string(tile) + " region " +
+                               std::to_string(r.x0) + "," + std::to_string(r.y0) + "," +
+                               std::to_string(r.x1) + "," + std::to_string(r.y1);
+      size_t inside_covered = 0, mismatches = 0, outside_nonempty = 0;
+      const GBuffer& a = part.gbuffer;
+      const GBuffer& b = full.gbuffer;
+      for (int y = 0; y < 127; ++y) {
+        for (int x = 0; x < 211; ++x) {
+          const size_t p = a.index(x, y);
+          if (r.contains(x, y)) {
+            inside_covered += isCovered(b.visibility[p]);
+            auto same = [&](const Plane<float>& u, const Plane<float>& v) {
+              return std::memcmp(&u[p], &v[p], sizeof(float)) == 0;
+            };
+            bool ok = a.visibility[p] == b.visibility[p] && same(a.view_depth, b.view_depth) &&
+                      same(a.depth, b.depth) && same(a.normal.x, b.normal.x) &&
+                      same(a.position.z, b.position.z) && same(a.kd.y, b.kd.y) &&
+                      same(a.shininess, b.shininess) && same(part.light_count, full.light_count);
+            for (size_t i = 0; i < part.images.size(); ++i) {
+              const RgbaImage& u = part.images[i].image;
+              const RgbaImage& v = full.images[i].image;
+              ok = ok && same(u.r, v.r) && same(u.g, v.g) && same(u.b, v.b) && same(u.a, v.a);
+            }
+            mismatches += !ok;
+          } else {
+            // Outside: the tiles around the region are rendered as in the full
+            // frame (same visibility), those farther away are empty.
+            const int far = tile + 2;
+            const bool far_away = !r.intersects(PixelRect{x - far, y - far, x + far + 1, y + far + 1});
+            bool empty = !isCovered(a.visibility[p]);
+            for (const VariantImage& vi : part.images) empty = empty && vi.image.a[p] == 0.0f;
+            outside_nonempty += far_away ? !empty : !(empty || a.visibility[p] == b.visibility[p]);
+          }
+        }
+      }
+      EXPECT_EQ(mismatches, 0u) << what;
+      EXPECT_EQ(outside_nonempty, 0u) << what;
+      if (r.width() > 10) EXPECT_GT(inside_covered, size_t(r.width() * r.height() / 2)) << what;
+    }
+  }
+  s.region = PixelRect{0, 0, 212, 10};  // past the right edge
+  Frame bad;
+  const Status st = renderer.render(scene, s, bad);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.error().kind, ErrorKind::Usage);
+  s.region = PixelRect{5, 5, 5, 9};  // empty
+  EXPECT_FALSE(renderer.render(scene, s, bad));
+}
+
+}  // namespace
+}  // namespace tessera

@@ -43,6 +43,13 @@ struct RenderSettings {
   // Image size in pixels; see resolveImageSize (<tessera/frame_camera.h>) for
   // what a missing one becomes.
   std::optional<int> width, height;
+  // Render only this part of the frame (full-frame pixel coordinates): its
+  // pixels equal a full render's bit for bit, in every plane and image.
+  // Outside it, each raster tile (tile_size) is either rendered as the full
+  // frame is, where it meets the region or the few pixels around it that the
+  // toon outlines read, or left empty: the G-buffer's empty values and
+  // transparent black. Buffers stay full-frame size. Must lie inside the image.
+  std::optional<PixelRect> region;
   // Worker threads; 0: the Renderer's own count (every core by default).
   int threads = 0;
   int tile_size = 64;  // raster tile side, 8..1024 pixels
@@ -102,6 +109,7 @@ struct VariantImage {
 // time, and no reading while it is being rendered into.
 struct Frame {
   FrameCamera camera;
+  PixelRect region;  // the part rendered: RenderSettings::region, or the whole frame
   GBuffer gbuffer;
   std::vector<VariantImage> images;  // in the order of RenderSettings::variants
   Plane<float> light_count;  // when RenderSettings::light_count: lights evaluated per pixel
