@@ -29,6 +29,19 @@ All spheres share one 64 x 32 UV-sphere geometry (unit radius, normals
 (p - c) / r); each sphere mesh references the same accessors with its own
 material and the nodes scale it uniformly.
 
+The animated version, assets/default/room_animated.gltf + room_animated.bin
+(issue 14), is the same room (it reads room.bin for the geometry) with one
+2 s animation "Shot" keyed at 24 fps:
+  * the camera orbits the room's centre from -15 to +15 degrees, rising a
+    little (translation and rotation, LINEAR, a key per frame);
+  * the warm lamp swings on its cord like a pendulum about its ceiling point
+    (its light, bulb and cord move with it; LINEAR, a key per frame);
+  * the blue rubber ball bounces twice (translation, CUBICSPLINE with the
+    parabola's velocities as tangents);
+  * the gold corner cube turns once about Y (rotation, LINEAR, keys every
+    90 degrees).
+room.gltf and room.bin are written exactly as before.
+
 Deterministic: running it twice writes identical bytes. Run from anywhere:
     python3 assets/make_default_scene.py
 Outputs go to default/ next to this script. Python 3 standard library only.
@@ -43,6 +56,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 OUT_DIR = os.path.join(HERE, "default")
 GLTF_NAME = "room.gltf"
 BIN_NAME = "room.bin"
+ANIMATED_GLTF_NAME = "room_animated.gltf"
+ANIMATED_BIN_NAME = "room_animated.bin"
+FPS = 24
+DURATION = 2.0  # seconds: frames 0..48
 
 FLOAT = 5126
 UNSIGNED_SHORT = 5123
@@ -597,6 +614,135 @@ def build():
     return gltf, bytes(b.bin), drawn, mesh_tris
 
 
+# --------------------------------------------------------------------------
+# The animated version
+# --------------------------------------------------------------------------
+
+def build_animated(gltf):
+    """room_animated.gltf: gltf (not changed) plus buffer 1 and "Shot"."""
+    anim = json.loads(json.dumps(gltf))  # a deep copy
+    anim["buffers"][0]["byteLength"] = gltf["buffers"][0]["byteLength"]
+    data = bytearray()
+    views = anim["bufferViews"]
+    accessors = anim["accessors"]
+
+    def accessor(values, width, type_name, name, bounds=False):
+        while len(data) % 4:
+            data.append(0)
+        offset = len(data)
+        flat = [float(c) for v in values for c in (v if width > 1 else [v])]
+        data.extend(struct.pack("<%df" % len(flat), *flat))
+        views.append({"buffer": 1, "byteOffset": offset,
+                      "byteLength": len(flat) * 4})
+        acc = {"bufferView": len(views) - 1, "componentType": FLOAT,
+               "count": len(flat) // width, "type": type_name, "name": name}
+        if bounds:  # glTF requires min/max on sampler inputs
+            f32 = struct.unpack("<%df" % len(flat), struct.pack("<%df" % len(flat), *flat))
+            acc["min"] = [min(f32)]
+            acc["max"] = [max(f32)]
+        accessors.append(acc)
+        return len(accessors) - 1
+
+    def node_index(name):
+        return [n["name"] for n in anim["nodes"]].index(name)
+
+    def continuous(quats):
+        """Each quaternion on the same hemisphere as the one before."""
+        out = [quats[0]]
+        for q in quats[1:]:
+            out.append([-c for c in q] if dot4(q, out[-1]) < 0.0 else q)
+        return out
+
+    frames = int(round(DURATION * FPS))
+    times = [f / FPS for f in range(frames + 1)]
+    t_frames = accessor(times, 1, "SCALAR", "ShotFrameTimes", bounds=True)
+    samplers = []
+    channels = []
+
+    def channel(node, path, input_acc, output_acc, interpolation="LINEAR"):
+        samplers.append({"input": input_acc, "output": output_acc,
+                         "interpolation": interpolation})
+        channels.append({"sampler": len(samplers) - 1,
+                         "target": {"node": node, "path": path}})
+
+    # Camera: orbit about the room's centre, from -15 to +15 degrees, eased,
+    # rising 0.4 m and back; always looking at the centre.
+    target = [0.0, 1.1, -1.0]
+    offset = [0.0, 2.8 - 1.1, 7.4 + 1.0]  # the still camera's, from target
+    radius = math.hypot(offset[0], offset[2])
+    cam_t, cam_r = [], []
+    for t in times:
+        u = t / DURATION
+        ease = u * u * (3.0 - 2.0 * u)
+        a = math.radians(-15.0 + 30.0 * ease)
+        pos = [target[0] + radius * math.sin(a),
+               target[1] + offset[1] + 0.4 * math.sin(math.pi * u),
+               target[2] + radius * math.cos(a)]
+        cam_t.append(pos)
+        cam_r.append(quat_look_along(sub(target, pos)))
+    n_cam = node_index("MainCamera")
+    channel(n_cam, "translation", t_frames,
+            accessor(cam_t, 3, "VEC3", "CameraTranslation"))
+    channel(n_cam, "rotation", t_frames,
+            accessor(continuous(cam_r), 4, "VEC4", "CameraRotation"))
+
+    # Warm lamp: a pendulum about its ceiling point, 18 degrees either way
+    # about z, one period per shot.
+    cord_len = ROOM_H - LAMP_HEIGHT
+    pivot = [WARM_POS[0], ROOM_H, WARM_POS[2]]
+    lamp_t, lamp_r = [], []
+    for t in times:
+        theta = math.radians(18.0) * math.sin(2.0 * math.pi * t / DURATION)
+        lamp_t.append([pivot[0] + cord_len * math.sin(theta),
+                       pivot[1] - cord_len * math.cos(theta), pivot[2]])
+        lamp_r.append(quat_axis_angle([0, 0, 1], math.degrees(theta)))
+    n_lamp = node_index("WarmLamp")
+    channel(n_lamp, "translation", t_frames,
+            accessor(lamp_t, 3, "VEC3", "LampTranslation"))
+    channel(n_lamp, "rotation", t_frames,
+            accessor(continuous(lamp_r), 4, "VEC4", "LampRotation"))
+
+    # Rubber ball: two bounces; the parabola's velocity at each key as the
+    # tangents (in-tangent, value, out-tangent per key).
+    n_ball = node_index("RubberBall")
+    rest = anim["nodes"][n_ball]["translation"]
+    low, high = rest[1], rest[1] + 0.95
+    half = DURATION / 4.0
+    speed = 2.0 * (high - low) / half  # at the floor, for a fall of half s
+    bounce_times = [k * half for k in range(5)]
+    keys = []
+    for k in range(5):
+        top = k % 2 == 0
+        y = high if top else low
+        v_in = 0.0 if top else -speed
+        v_out = 0.0 if top else speed
+        keys += [[0.0, v_in, 0.0], [rest[0], y, rest[2]], [0.0, v_out, 0.0]]
+    channel(n_ball, "translation",
+            accessor(bounce_times, 1, "SCALAR", "BounceTimes", bounds=True),
+            accessor(keys, 3, "VEC3", "BallTranslation"), "CUBICSPLINE")
+
+    # Corner cube: one turn about Y, keys every 90 degrees, after its tilt.
+    n_cube = node_index("CornerCube")
+    tilt = anim["nodes"][n_cube]["rotation"]
+    spin = [quat_mul(quat_axis_angle([0, 1, 0], 90.0 * k), tilt) for k in range(5)]
+    channel(n_cube, "rotation",
+            accessor([k * DURATION / 4.0 for k in range(5)], 1, "SCALAR",
+                     "SpinTimes", bounds=True),
+            accessor(continuous(spin), 4, "VEC4", "CubeRotation"))
+
+    while len(data) % 4:
+        data.append(0)
+    anim["buffers"].append({"uri": ANIMATED_BIN_NAME, "byteLength": len(data)})
+    anim["animations"] = [{"name": "Shot", "samplers": samplers,
+                           "channels": channels}]
+    anim["scenes"][0]["name"] = "DefaultRoomAnimated"
+    return anim, bytes(data)
+
+
+def dot4(a, b):
+    return sum(x * y for x, y in zip(a, b))
+
+
 def to_json(value, indent=0):
     """json.dumps(indent=2), except that lists of numbers stay on one line."""
     pad = "  " * (indent + 1)
@@ -623,6 +769,13 @@ def main():
         f.write(text)
     with open(os.path.join(OUT_DIR, BIN_NAME), "wb") as f:
         f.write(blob)
+    animated, animated_blob = build_animated(gltf)
+    animated_text = to_json(animated) + "\n"
+    with open(os.path.join(OUT_DIR, ANIMATED_GLTF_NAME), "w", encoding="utf-8",
+              newline="\n") as f:
+        f.write(animated_text)
+    with open(os.path.join(OUT_DIR, ANIMATED_BIN_NAME), "wb") as f:
+        f.write(animated_blob)
 
     kinds = {}
     for li in gltf["extensions"]["KHR_lights_punctual"]["lights"]:
@@ -639,6 +792,11 @@ def main():
              kinds.get("directional", 0), len(gltf["cameras"])))
     print("triangles: %d drawn (counting instances), %d in meshes"
           % (drawn, sum(mesh_tris)))
+    print("wrote %s (%d bytes) and %s (%d bytes): %d channels, %g s at %d fps"
+          % (os.path.join(OUT_DIR, ANIMATED_GLTF_NAME),
+             len(animated_text.encode()),
+             os.path.join(OUT_DIR, ANIMATED_BIN_NAME), len(animated_blob),
+             len(animated["animations"][0]["channels"]), DURATION, FPS))
 
 
 if __name__ == "__main__":

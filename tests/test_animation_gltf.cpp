@@ -485,6 +485,58 @@ TEST(AnimationRender, FrameNAloneEqualsFrameNInASequence) {
   EXPECT_EQ(s.error().kind, ErrorKind::Usage);
 }
 
+// --- The animated default scene (assets/make_default_scene.py) ---------------
+
+TEST(AnimationAssets, TheAnimatedRoomMovesItsCameraLampBallAndCube) {
+  const fs::path dir = fs::path(TESSERA_SOURCE_DIR) / "assets" / "default";
+  Expected<LoadedScene> still = loadGltf(dir / "room.gltf");
+  Expected<LoadedScene> loaded = loadGltf(dir / "room_animated.gltf");
+  ASSERT_TRUE(still) << still.error().message;
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  const Scene& s = loaded->scene;
+  ASSERT_EQ(s.animations.size(), 1u);
+  EXPECT_EQ(s.animations[0].name, "Shot");
+  EXPECT_EQ(s.animations[0].channels.size(), 6u);
+  Expected<std::optional<TimeRange>> range = animationTimeRange(s, {});
+  ASSERT_TRUE(range);
+  ASSERT_TRUE(range->has_value());
+  EXPECT_EQ((*range)->start, 0.0);
+  EXPECT_EQ((*range)->end, 2.0);
+  // The same room: geometry, materials and lights as the still one.
+  EXPECT_EQ(s.triangleCount(), still->scene.triangleCount());
+  EXPECT_EQ(s.lights.size(), still->scene.lights.size());
+
+  Scene a, b;
+  ASSERT_TRUE(poseScene(s, 0.0, {}, a));
+  ASSERT_TRUE(poseScene(s, 1.0, {}, b));
+  ASSERT_TRUE(a.camera && b.camera);
+  // The camera orbits (x from -sin 15 to 0 times the radius) and keeps
+  // looking at the room's centre (0, 1.1, -1).
+  EXPECT_LT(a.camera->eye().x, -2.0f);
+  EXPECT_NEAR(b.camera->eye().x, 0.0f, 1e-4f);
+  for (const Scene* p : {&a, &b}) {
+    const Vec3 to_centre = glm::normalize(Vec3(0.0f, 1.1f, -1.0f) - p->camera->eye());
+    EXPECT_GT(glm::dot(p->camera->forward(), to_centre), 0.9999f);
+  }
+  // The warm lamp (light 0) swings: at t = 0.5 it is out by 18 degrees, its
+  // cord still 2.2 m long from the ceiling point.
+  Scene swing;
+  ASSERT_TRUE(poseScene(s, 0.5, {}, swing));
+  const Vec3 pivot(-2.3f, 6.0f, -0.2f);
+  EXPECT_NEAR(glm::length(swing.lights[0].position - pivot), 2.2f, 1e-4f);
+  EXPECT_NEAR(swing.lights[0].position.x - pivot.x, 2.2f * std::sin(18 * kDeg), 1e-4f);
+  EXPECT_NEAR(glm::length(a.lights[0].position - still->scene.lights[0].position), 0.0f, 1e-4f);
+  // Every frame of the shot poses, and renders small.
+  RenderSettings settings;
+  settings.width = 48;
+  settings.height = 27;
+  settings.threads = 2;
+  settings.time = 13.0 / 24.0;
+  Expected<Frame> frame = render(s, settings);
+  ASSERT_TRUE(frame) << frame.error().message;
+  for (int f = 0; f <= 48; ++f) ASSERT_TRUE(poseScene(s, f / 24.0, {}, a)) << f;
+}
+
 // --- The shared sample models -----------------------------------------------
 
 TEST(AnimationSamples, SampleModelsLoadTheirHierarchyAndPoseToTheBindPose) {
