@@ -1,216 +1,75 @@
-// The many-light benchmark (issue 5): the lighting pass of a ~250k-triangle
-// field at 1920x1080 on two threads, for 1 to 1,048,576 point and spot
-// lights, with culling none / tiles / clusters.
+// The many-light benchmark through the public API: whole frames of the
+// ~250k-triangle field (bench/many_lights_scene.h) at 1920x1080 through one
+// tessera::Renderer on two threads (steady frames: one untimed frame first),
+// for 1 to 1,048,576 point and spot lights, with culling none / tiles /
+// clusters.
 //
 //   build/bench/tessera_bench_lighting --benchmark_repetitions=3
 //       (add --benchmark_report_aggregates_only=true for medians only)
+//   build/bench/tessera_bench_lighting --write-heatmaps=DIR
+//       (the light-count heat maps of the field with 65,536 lights)
 //
-// Counters: cull_ms (tile bounds + light lists), bounds_ms (the tile depth
-// bounds alone), evals/s (light-pixel evaluations per second, the list
-// length summed over covered pixels), lights/px (their average).
-// BM_LightingKernelDense gives the kernel's efficiency: its flop rate as a
-// fraction of BM_FmaPeak, counting 107 flops per evaluation (see
-// lighting/shade_tile_kernel.inc); BM_LightingDense the same for the whole
-// pass (gather and write-back included).
+// The benchmark's time is the whole frame. Counters, per frame, from
+// Frame::stats: lighting_ms (the lighting pass, culling included), cull_ms
+// (tile bounds + light lists), gbuffer_ms, evals/s (light-pixel evaluations
+// per second of lighting_ms, the list length summed over covered pixels),
+// lights/px (their average).
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <memory>
 #include <string>
-#include <vector>
 
 #include <benchmark/benchmark.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
-#include "fma_peak.h"
-#include "many_lights_scene.h"
-#include "core/denormals.h"
-#include <tessera/frame_camera.h>
 #include <tessera/output.h>
-#include "gbuffer/frame_geometry.h"
-#include "gbuffer/gbuffer_pass.h"
-#include "lighting/lighting_pass.h"
-#include "lighting/shade_tile.h"
+#include <tessera/renderer.h>
+
+#include "many_lights_scene.h"
 
 namespace tessera::bench {
 namespace {
 
 constexpr int kThreads = 2;  // performance is measured on two cores
-constexpr double kFlopsPerEvaluation = 107.0;
 
-tbb::task_arena& arena() {
-  static tbb::task_arena a(kThreads);
-  return a;
-}
-
-struct Field {
-  Scene scene;
-  FrameCamera camera;
-  GBuffer gbuffer;
-};
-
-// Rasterized once for every benchmark.
-Field& field() {
-  static std::unique_ptr<Field> f = [] {
-    auto out = std::make_unique<Field>();
-    out->scene = fieldScene();
-    out->camera = makeFrameCamera(*out->scene.camera, 1920, 1080);
-    arena().execute([&] {
-      Expected<FrameGeometry> g = buildFrameGeometry(out->scene, out->camera);
-      renderGBuffer(*g, out->camera, RasterSettings{}, out->gbuffer);
-    });
-    return out;
-  }();
-  return *f;
-}
-
-double& fmaPeak() {
-  static double peak = 0.0;
-  return peak;
-}
-
-void BM_FmaPeak(benchmark::State& state) {
-  FmaPeak p{0.0, ""};
-  for (auto _ : state) arena().execute([&] { p = measureFmaPeak(0.5); });
-  fmaPeak() = p.gflops;
-  state.counters["GFLOP/s"] = p.gflops;
-  state.SetLabel(p.isa);
+RenderSettings fieldSettings(CullingMode mode) {
+  RenderSettings s;
+  s.width = 1920;
+  s.height = 1080;
+  s.threads = kThreads;
+  s.culling = mode;
+  return s;
 }
 
 void BM_Lighting(benchmark::State& state, CullingMode mode) {
-  Field& f = field();
-  Scene scene = f.scene;
+  Scene scene = fieldScene();
   addFieldLights(scene, int(state.range(0)));
-  const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
-  LightingOptions options;
-  options.culling = mode;
-  RgbaImage image;
-  LightingStats stats;
-  double cull_ms = 0.0, bounds_ms = 0.0;
+  const RenderSettings settings = fieldSettings(mode);
+  Renderer renderer(kThreads);
+  Frame frame;
+  if (Status s = renderer.render(scene, settings, frame); !s) {
+    state.SkipWithError(s.error().message.c_str());
+    return;
+  }
+  double lighting_ms = 0.0, cull_ms = 0.0, gbuffer_ms = 0.0;
   for (auto _ : state) {
-    arena().execute([&] {
-      stats = shadeGBuffer(f.gbuffer, f.camera, lights, ShadingSettings{}, options, image);
-    });
-    cull_ms += stats.bounds_ms + stats.cull_ms;
-    bounds_ms += stats.bounds_ms;
-  }
-  state.counters["cull_ms"] = benchmark::Counter(cull_ms / double(state.iterations()));
-  state.counters["bounds_ms"] = benchmark::Counter(bounds_ms / double(state.iterations()));
-  state.counters["evals/s"] = benchmark::Counter(double(stats.light_pixel_evaluations),
-                                                 benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["lights/px"] = stats.averageLightsPerPixel();
-  state.SetLabel(std::string(isaName(options.isa)));
-}
-
-// The dense case: every light reaches every pixel (point lights of range
-// 1000 over a 48-unit field), so every counted evaluation is real work and
-// the efficiency figure is the kernel's own.
-LightSet denseLights(const Field& f, int count) {
-  Scene scene = f.scene;
-  addFieldLights(scene, count);
-  for (Light& l : scene.lights) {
-    l.type = LightType::Point;
-    l.range = 1000.0f;
-    l.attenuation = Vec3(1.0f, 0.0f, 0.0005f);
-  }
-  return prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
-}
-
-void BM_LightingDense(benchmark::State& state) {
-  Field& f = field();
-  const LightSet lights = denseLights(f, int(state.range(0)));
-  LightingOptions options;
-  options.culling = CullingMode::None;
-  RgbaImage image;
-  LightingStats stats;
-  double shade_ms = 0.0;
-  for (auto _ : state) {
-    arena().execute([&] {
-      stats = shadeGBuffer(f.gbuffer, f.camera, lights, ShadingSettings{}, options, image);
-    });
-    shade_ms += stats.shade_ms;
-  }
-  const double seconds = shade_ms * 1e-3 / double(state.iterations());
-  const double rate = double(stats.light_pixel_evaluations) / seconds;
-  state.counters["evals/s"] = rate;
-  if (fmaPeak() > 0.0) {
-    state.counters["efficiency"] = rate * kFlopsPerEvaluation / (fmaPeak() * 1e9);
-  }
-  state.SetLabel(std::string(isaName(options.isa)));
-}
-
-// The kernel alone in the dense case: the same 256 lights over tiles of the
-// field's own G-buffer pixels (64 fully covered 16x16 tiles, gathered once),
-// both threads shading tiles in parallel as the pass does, inside the
-// pass's flush-to-zero guard. What BM_LightingDense adds to this is the
-// pass's gather and write-back.
-void BM_LightingKernelDense(benchmark::State& state) {
-  Field& f = field();
-  const LightSet lights = denseLights(f, int(state.range(0)));
-  const LightSoA soa = makeLightSoA(lights);
-  std::vector<uint32_t> ids(lights.lights.size());
-  for (size_t i = 0; i < ids.size(); ++i) ids[i] = uint32_t(i);
-  const GBuffer& gb = f.gbuffer;
-  std::vector<std::unique_ptr<TileShadingInput>> tiles;
-  for (int ty = 0; ty + 16 <= gb.height && tiles.size() < 64; ty += 16) {
-    for (int tx = 0; tx + 16 <= gb.width && tiles.size() < 64; tx += 16) {
-      auto in = std::make_unique<TileShadingInput>();
-      int n = 0;
-      for (int y = ty; y < ty + 16; ++y) {
-        for (int x = tx; x < tx + 16; ++x) {
-          const size_t p = gb.index(x, y);
-          if (!isCovered(gb.visibility[p])) continue;
-          const Vec3 pos = gb.position.get(p), v = f.camera.viewDirection(pos);
-          in->px[n] = pos.x, in->py[n] = pos.y, in->pz[n] = pos.z;
-          in->nx[n] = gb.normal.x[p], in->ny[n] = gb.normal.y[p], in->nz[n] = gb.normal.z[p];
-          in->vx[n] = v.x, in->vy[n] = v.y, in->vz[n] = v.z;
-          in->alpha[n] = gb.shininess[p];
-          ++n;
-        }
-      }
-      if (n < 256) continue;  // fully covered tiles only: every lane is real work
-      in->count = 256;
-      tiles.push_back(std::move(in));
+    if (Status s = renderer.render(scene, settings, frame); !s) {
+      state.SkipWithError(s.error().message.c_str());
+      return;
     }
+    lighting_ms += frame.stats.lighting_ms;
+    cull_ms += frame.stats.culling_ms;
+    gbuffer_ms += frame.stats.gbuffer_ms;
   }
-  const KernelIsa isa = bestKernelIsa();
-  tbb::enumerable_thread_specific<std::unique_ptr<TileShadingOutput>> outputs(
-      [] { return std::make_unique<TileShadingOutput>(); });
-  constexpr int kPasses = 8;
-  double seconds = 0.0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    arena().execute([&] {
-      tbb::parallel_for(0, int(tiles.size()) * kPasses, [&](int k) {
-        const ScopedFlushDenormals no_denormals;
-        shadeTileKernel(isa, KernelOptions{}, *tiles[size_t(k) % tiles.size()], soa, ids.data(),
-                        ids.size(), *outputs.local());
-      });
-    });
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  const double evals = double(tiles.size()) * kPasses * 256.0 * double(ids.size());
-  const double rate = evals * double(state.iterations()) / seconds;
-  state.counters["evals/s"] = rate;
-  if (fmaPeak() > 0.0) {
-    state.counters["efficiency"] = rate * kFlopsPerEvaluation / (fmaPeak() * 1e9);
-  }
-  state.counters["tiles"] = double(tiles.size());
-  state.SetLabel(std::string(isaName(isa)));
+  const double n = double(state.iterations());
+  state.counters["lighting_ms"] = lighting_ms / n;
+  state.counters["cull_ms"] = cull_ms / n;
+  state.counters["gbuffer_ms"] = gbuffer_ms / n;
+  state.counters["evals/s"] =
+      double(frame.stats.light_pixel_evaluations) / (lighting_ms / n * 1e-3);
+  state.counters["lights/px"] = frame.stats.lights_per_pixel;
+  state.SetLabel(frame.stats.kernel);
 }
 
 void registerAll() {
-  benchmark::RegisterBenchmark("BM_FmaPeak", BM_FmaPeak)->Iterations(1)->UseRealTime();
-  benchmark::RegisterBenchmark("BM_LightingDense", BM_LightingDense)
-      ->Arg(256)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
-  benchmark::RegisterBenchmark("BM_LightingKernelDense", BM_LightingKernelDense)
-      ->Arg(256)
-      ->Unit(benchmark::kMillisecond)
-      ->UseRealTime();
   const long counts[] = {1, 16, 256, 1024, 4096, 16384, 65536, 262144, 1048576};
   for (CullingMode mode : {CullingMode::None, CullingMode::Tiles, CullingMode::Clusters}) {
     for (long n : counts) {
@@ -227,34 +86,26 @@ void registerAll() {
   }
 }
 
-}  // namespace
-}  // namespace tessera::bench
-
-namespace tessera::bench {
-namespace {
-
 // --write-heatmaps=DIR: the light-count heat maps of the field with 65,536
 // lights for tiles and clusters, instead of benchmarking.
 int writeHeatmaps(const std::string& dir) {
-  Field& f = field();
-  Scene scene = f.scene;
+  Scene scene = fieldScene();
   addFieldLights(scene, 65536);
-  const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
+  Renderer renderer(kThreads);
   for (CullingMode mode : {CullingMode::Tiles, CullingMode::Clusters}) {
-    LightingOptions options;
-    options.culling = mode;
-    RgbaImage image;
-    Plane<float> counts;
-    LightingStats stats;
-    arena().execute([&] {
-      stats = shadeGBuffer(f.gbuffer, f.camera, lights, ShadingSettings{}, options, image, &counts);
-    });
+    RenderSettings settings = fieldSettings(mode);
+    settings.light_count = true;
+    Frame frame;
+    if (Status s = renderer.render(scene, settings, frame); !s) {
+      std::fprintf(stderr, "%s\n", s.error().message.c_str());
+      return 1;
+    }
     const std::string name = dir + "/heatmap_65536_" + std::string(cullingName(mode));
     float top = 0.0f;
-    for (float c : counts) top = std::max(top, c);
+    for (float c : frame.light_count) top = std::max(top, c);
     std::printf("%s.png: %.1f lights per pixel on average, %.0f at most\n", name.c_str(),
-                stats.averageLightsPerPixel(), top);
-    if (Status s = writeHeatmapPng(name + ".png", f.gbuffer, counts); !s) {
+                frame.stats.lights_per_pixel, top);
+    if (Status s = writeHeatmapPng(name + ".png", frame.gbuffer, frame.light_count); !s) {
       std::fprintf(stderr, "%s\n", s.error().message.c_str());
       return 1;
     }
