@@ -1,5 +1,6 @@
-// A scene built in code, rendered and written: the library in under a
-// hundred lines. Run: build/app/tessera_example out/example.exr
+// A scene built in code, rendered in a frame loop and written: the library
+// in about a hundred lines, through the public headers only.
+// Run: build/app/tessera_example out/example.exr
 #include <cstdio>
 
 #include <tessera/output.h>
@@ -56,33 +57,39 @@ int main(int argc, char** argv) {
   camera.camera_to_world[3] = Vec4(0, 4.0f, 5.0f, 1);
   scene.camera = camera;
 
-  // 2. The settings: size, threads, the variants to shade from one raster pass.
+  // 2. The settings: size, the variants to shade from one raster pass.
   RenderSettings settings;
   settings.width = 640;
   settings.height = 360;
   settings.variants = {ShadingVariant::Phong, ShadingVariant::Toon};
   settings.shading.specular = SpecularModel::BlinnPhong;
 
-  // 3. Render: vertex stage, G-buffer pass, lighting and post passes.
-  Expected<Frame> frame = render(scene, settings);
-  if (!frame) {
-    std::fprintf(stderr, "render failed: %s\n", frame.error().message.c_str());
-    return 1;
+  // 3. A frame loop: one Renderer and one Frame, reused. The first frame
+  //    allocates; the others reuse every buffer. The lamp moves each frame.
+  Renderer renderer;  // every core; Renderer(2) for two threads
+  Frame frame;
+  for (int f = 0; f < 3; ++f) {
+    scene.lights[0].position.x = -1.0f + float(f);
+    if (Status s = renderer.render(scene, settings, frame); !s) {
+      std::fprintf(stderr, "render failed: %s\n", s.error().message.c_str());
+      return 1;
+    }
+    std::printf("frame %d: %.1f ms G-buffer, %.1f ms lighting\n", f, frame.stats.gbuffer_ms,
+                frame.stats.lighting_ms);
   }
 
   // 4. Read the results: the G-buffer planes and each variant's image.
-  const GBuffer& gb = frame->gbuffer;
+  const GBuffer& gb = frame.gbuffer;
   const size_t centre = gb.index(gb.width / 2, gb.height / 2);
   std::printf("centre pixel: depth %.3f, normal (%.2f, %.2f, %.2f)\n", gb.view_depth[centre],
               gb.normal.x[centre], gb.normal.y[centre], gb.normal.z[centre]);
 
-  // 5. Write the Phong image with depth and normal AOVs.
-  const RgbaImage& phong = *frame->image(ShadingVariant::Phong);
+  // 5. Write the last frame's Phong image with depth and normal AOVs.
+  const RgbaImage& phong = *frame.image(ShadingVariant::Phong);
   if (Status s = writeFrameExr(out, phong, gb, {Aov::Depth, Aov::Normal}); !s) {
     std::fprintf(stderr, "%s\n", s.error().message.c_str());
     return 1;
   }
-  std::printf("wrote %s (%dx%d, %.1f ms G-buffer, %.1f ms lighting)\n", out, gb.width,
-              gb.height, frame->stats.gbuffer_ms, frame->stats.lighting_ms);
+  std::printf("wrote %s (%dx%d)\n", out, gb.width, gb.height);
   return 0;
 }
