@@ -7,6 +7,7 @@
 // renderer never draws into a frame that Python still holds (it keeps a pool
 // of two frames and reuses one only when nothing else refers to it).
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -24,6 +25,7 @@
 #include <pybind11/stl/filesystem.h>
 #include <tbb/parallel_for.h>
 
+#include <tessera/animation.h>
 #include <tessera/gltf.h>
 #include <tessera/output.h>
 #include <tessera/renderer.h>
@@ -297,16 +299,37 @@ struct ScopedRender {  // a render in flight on the scene, with the GIL held at 
 std::shared_ptr<FrameHolder> render(const py::object& renderer_obj, const SceneRef& scene, const py::object& width,
                   const py::object& height, const py::object& camera, double time,
                   const py::object& variants, const std::string& specular,
-                  const std::string& culling, const py::object& aovs, const py::object& threads,
+                  const std::string& culling, const py::object& aovs, const py::object& animation,
+                  const py::object& threads,
                   int tile_size, int lighting_tile, const std::string& ambient,
                   double blinn_scale, int toon_bands, int outline_width, double outline_depth,
                   double outline_normal, bool default_lights, const py::object& memory_budget_mb,
                   const py::object& fov, const py::object& look_from, const py::object& look_at) {
   PyRenderer& r = renderer_obj.cast<PyRenderer&>();
-  if (time != 0.0)
-    usage("time=" + std::to_string(time) +
-          ": scenes have no animation yet, so only time=0.0 is accepted");
+  if (!std::isfinite(time)) usage("time must be a finite number of seconds");
   tessera::RenderSettings s;
+  s.time = time;
+  if (!animation.is_none()) {
+    if (py::isinstance<py::int_>(animation)) {
+      const long long i = animation.cast<long long>();
+      if (i < 0 || i > 0xFFFFFFFFLL) usage("animation index must be >= 0");
+      s.animation = tessera::AnimationSelection::byIndex(uint32_t(i));
+    } else if (py::isinstance<py::str>(animation)) {
+      tessera::Expected<tessera::AnimationSelection> a =
+          tessera::parseAnimationSelection(animation.cast<std::string>());
+      if (!a) raise(a.error());
+      s.animation = *a;
+    } else {
+      usage("animation expects None, \"all\", an animation index or a name");
+    }
+    // A name or index that matches none is an error even for a scene the
+    // renderer would not pose (one without animations).
+    tessera::Expected<std::vector<uint32_t>> chosen = tessera::selectAnimations(scene->scene, s.animation);
+    if (!chosen)
+      raise(tessera::makeError(chosen.error().kind,
+                               (scene->path.empty() ? std::string() : scene->path + ": ") +
+                                   chosen.error().message));
+  }
   if (!width.is_none()) s.width = positive(width, "width");
   if (!height.is_none()) s.height = positive(height, "height");
   if (!threads.is_none()) s.threads = positive(threads, "threads");
@@ -654,7 +677,7 @@ void bindRender(py::module_& m) {
       py::arg("height") = py::none(), py::arg("camera") = py::none(), py::arg("time") = 0.0,
       py::arg("variants") = py::make_tuple("phong"), py::arg("specular") = "phong",
       py::arg("culling") = "tiles", py::arg("aovs") = py::tuple(), py::kw_only(),
-      py::arg("threads") = py::none(), py::arg("tile_size") = 64, py::arg("lighting_tile") = 16,
+      py::arg("animation") = py::none(), py::arg("threads") = py::none(), py::arg("tile_size") = 64, py::arg("lighting_tile") = 16,
       py::arg("ambient") = "seed", py::arg("blinn_scale") = 4.0, py::arg("toon_bands") = 4,
       py::arg("outline_width") = 1, py::arg("outline_depth") = 0.05,
       py::arg("outline_normal") = 0.5, py::arg("default_lights") = true,
@@ -666,8 +689,11 @@ void bindRender(py::module_& m) {
       "camera: None (the scene's camera, else the default framing), 'default' (the\n"
       "    default framing even when the scene has cameras), a glTF camera index\n"
       "    or name (as the CLI's --camera), or a tessera.Camera.\n"
-      "time: seconds into the scene's animation. Scenes have no animation yet, so\n"
-      "    only 0.0 is accepted (UsageError otherwise), not silently ignored.\n"
+      "time: seconds into the scene's animations: an animated scene is drawn posed\n"
+      "    at that time (before the first key the first holds, after the last the\n"
+      "    last); a scene without animations looks the same at every time.\n"
+      "animation (keyword): which animations play: None or 'all', an index into\n"
+      "    scene.animations, or a name (as the CLI's --animation).\n"
       "variants: names among phong, gouraud, flat, toon; one raster pass serves all.\n"
       "specular: 'phong' or 'blinn'. culling: 'none', 'tiles' or 'clusters' (the\n"
       "    same image, different speeds).\n"

@@ -19,6 +19,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <tessera/animation.h>
 #include <tessera/gltf.h>
 
 #include "common.h"
@@ -869,6 +870,38 @@ void bindScene(py::module_& m) {
   scene.def_property_readonly(
       "instance_count", [](const SceneHolder& h) { return h.scene.instances.size(); },
       "Mesh instances (placed meshes).");
+  scene.def_property_readonly(
+      "animations",
+      [](const SceneHolder& h) {
+        std::vector<std::string> names;
+        for (const tessera::Animation& a : h.scene.animations) names.push_back(a.name);
+        return names;
+      },
+      "The names of the file's animations, in order (render(animation=) takes a\n"
+      "name or an index into this list).");
+  scene.def(
+      "animation_time_range",
+      [](const SceneHolder& h, const py::object& animation) -> py::object {
+        tessera::AnimationSelection which;
+        if (py::isinstance<py::int_>(animation)) {
+          const long long i = animation.cast<long long>();
+          if (i < 0 || i > 0xFFFFFFFFLL) usage("animation index must be >= 0");
+          which = tessera::AnimationSelection::byIndex(uint32_t(i));
+        } else if (!animation.is_none()) {
+          tessera::Expected<tessera::AnimationSelection> a =
+              tessera::parseAnimationSelection(py::str(animation).cast<std::string>());
+          if (!a) raise(a.error());
+          which = *a;
+        }
+        tessera::Expected<std::optional<tessera::TimeRange>> r =
+            tessera::animationTimeRange(h.scene, which);
+        if (!r) raise(r.error());
+        if (!*r) return py::none();
+        return py::make_tuple((*r)->start, (*r)->end);
+      },
+      py::arg("animation") = py::none(),
+      "(start, end) in seconds that the selected animations' keys cover (None: all\n"
+      "of them), or None when there are no keys.");
   scene.def(
       "select_camera",
       [](const SceneRef& h, const py::object& index_or_name) {

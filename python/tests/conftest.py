@@ -52,11 +52,13 @@ def assert_bit_equal(a, b, what=""):
     assert diff == 0, f"{what}: {diff} of {a.size} values differ"
 
 
-def write_test_gltf(path, lights=(), camera=True):
+def write_test_gltf(path, lights=(), camera=True, box_translation=(0.0, 0.0, 0.0), box_animation=None):
     """A floor quad and a box on it (phong materials), a camera looking at
     them, and `lights`: dicts with type (point, spot, directional), colour,
     intensity, range, inner/outer cone, and a node `matrix` (column-major,
-    16 numbers) placing the light. Returns the path."""
+    16 numbers) placing the light. The box node sits at `box_translation`;
+    `box_animation` = (times, translations) adds a LINEAR translation
+    animation of it named "Slide". Returns the path."""
     floor_p = [(-4, 0, 4), (4, 0, 4), (4, 0, -4), (-4, 0, -4)]
     floor_n = [(0, 1, 0)] * 4
     floor_i = [0, 1, 2, 0, 2, 3]
@@ -87,7 +89,10 @@ def write_test_gltf(path, lights=(), camera=True):
         raw = struct.pack("<" + fmt * (len(data)), *data)
         while len(blob) % 4:
             blob += b"\0"
-        views.append({"buffer": 0, "byteOffset": len(blob), "byteLength": len(raw), "target": target})
+        view = {"buffer": 0, "byteOffset": len(blob), "byteLength": len(raw)}
+        if target:
+            view["target"] = target
+        views.append(view)
         blob += raw
         acc = {"bufferView": len(views) - 1, "componentType": component, "count": count, "type": type_}
         if minmax:
@@ -112,7 +117,14 @@ def write_test_gltf(path, lights=(), camera=True):
         {"name": "Box", "extras": {"phong": {"ambient": [0.6, 0.2, 0.1], "diffuse": [0.7, 0.25, 0.1],
                                              "specular": [0.5, 0.5, 0.5], "shininess": 48.0}}},
     ]
-    nodes = [{"name": "Floor", "mesh": 0}, {"name": "Box", "mesh": 1}]
+    nodes = [{"name": "Floor", "mesh": 0}, {"name": "Box", "mesh": 1, "translation": list(map(float, box_translation))}]
+    animations = []
+    if box_animation:
+        times, moves = box_animation
+        a_in = add(list(map(float, times)), "f", len(times), "SCALAR", 5126, None, ([min(times)], [max(times)]))
+        a_out = add([float(c) for m in moves for c in m], "f", len(moves), "VEC3", 5126, None)
+        animations.append({"name": "Slide", "samplers": [{"input": a_in, "output": a_out, "interpolation": "LINEAR"}],
+                           "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}]})
     gltf = {"asset": {"version": "2.0"}, "scene": 0, "meshes": meshes, "materials": materials,
             "buffers": [{"byteLength": len(blob),
                          "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
@@ -137,6 +149,8 @@ def write_test_gltf(path, lights=(), camera=True):
                           "extensions": {"KHR_lights_punctual": {"light": i}}})
         gltf["extensionsUsed"] = ["KHR_lights_punctual"]
         gltf["extensions"] = {"KHR_lights_punctual": {"lights": gl}}
+    if animations:
+        gltf["animations"] = animations
     gltf["nodes"] = nodes
     gltf["scenes"] = [{"nodes": list(range(len(nodes)))}]
     pathlib.Path(path).write_text(json.dumps(gltf))

@@ -82,14 +82,15 @@ def test_bad_render_arguments_are_usage_errors(default_scene_path):
     r = tessera.Renderer(1)
     bad = [dict(variants=("phong", "nope")), dict(variants=()), dict(variants=("toon", "toon")),
            dict(specular="cook-torrance"), dict(culling="bvh"), dict(aovs=("depth", "colour")),
-           dict(width=0), dict(height=-3), dict(time=0.5), dict(threads=0), dict(tile_size=3),
+           dict(width=0), dict(height=-3), dict(time=math.nan), dict(time=math.inf), dict(threads=0), dict(tile_size=3),
            dict(camera="NoSuchCamera"), dict(camera=7), dict(camera=3.5), dict(ambient="pbr"),
-           dict(look_from=(0, math.nan, 0)), dict(fov=math.inf)]
+           dict(look_from=(0, math.nan, 0)), dict(fov=math.inf), dict(animation="NoSuchAnimation"),
+           dict(animation=-1), dict(animation=3.5)]
     for kw in bad:
         with pytest.raises(tessera.UsageError):
             r.render(scene, width=kw.pop("width", 32), height=kw.pop("height", 32), **kw)
-    with pytest.raises(tessera.UsageError, match="animation"):
-        r.render(scene, width=8, height=8, time=1.0)
+    with pytest.raises(tessera.UsageError, match="time"):
+        r.render(scene, width=8, height=8, time=math.nan)
     # The renderer still works after every error.
     assert r.render(scene, width=32, height=32, time=0.0).beauty.shape == (32, 32, 4)
 
