@@ -29,7 +29,7 @@ enum class RasterIsa { Reference, Scalar, Avx2, Avx512 };
 
 std::string_view rasterIsaName(RasterIsa isa);
 bool rasterIsaAvailable(RasterIsa isa);
-RasterIsa bestRasterIsa();  // the widest kernel this CPU runs
+RasterIsa bestRasterIsa();  // the widest walk: core/isa.h's bestIsa()
 
 // Rasterizes setups[entries[0 .. count)] in order over rect into the depth
 // and visibility planes (row stride width); returns the samples inside.

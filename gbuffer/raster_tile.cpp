@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "core/cpu_features.h"
+#include "core/isa.h"
 #include "gbuffer/limits.h"
 #include "gbuffer/raster_kernel.h"
 #include "gbuffer/resolve.h"
@@ -34,32 +34,28 @@ std::string_view rasterIsaName(RasterIsa isa) {
   return "?";
 }
 
+// The walks' instruction sets are core/isa.h's; the reference walk is
+// portable code.
 bool rasterIsaAvailable(RasterIsa isa) {
   switch (isa) {
     case RasterIsa::Reference:
     case RasterIsa::Scalar:
       return true;
     case RasterIsa::Avx2:
-#if TESSERA_HAVE_AVX2
-      return cpuHasAvx2Fma();
-#else
-      return false;
-#endif
+      return isaAvailable(Isa::Avx2);
     case RasterIsa::Avx512:
-#if TESSERA_HAVE_AVX512
-      return cpuHasAvx512f();
-#else
-      return false;
-#endif
+      return isaAvailable(Isa::Avx512);
   }
   return false;
 }
 
 RasterIsa bestRasterIsa() {
-  static const RasterIsa best = rasterIsaAvailable(RasterIsa::Avx512) ? RasterIsa::Avx512
-                                : rasterIsaAvailable(RasterIsa::Avx2) ? RasterIsa::Avx2
-                                                                      : RasterIsa::Scalar;
-  return best;
+  switch (bestIsa()) {
+    case Isa::Avx512: return RasterIsa::Avx512;
+    case Isa::Avx2: return RasterIsa::Avx2;
+    case Isa::Scalar: break;
+  }
+  return RasterIsa::Scalar;
 }
 
 uint64_t rasterTrianglesKernel(RasterIsa isa, const TriangleSetup* setups,

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/cpu_features.h"
+#include "core/isa.h"
 #include "gbuffer/resolve_kernel.h"
 
 #if defined(__SSE2__)
@@ -536,8 +537,7 @@ struct PixelResolver {
 
 }  // namespace
 
-// The kernel is built and chosen with the AVX-512 tile walk.
-bool resolveKernelAvailable() { return rasterIsaAvailable(RasterIsa::Avx512); }
+bool resolveKernelAvailable() { return isaAvailable(Isa::Avx512); }
 
 void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRect& rect,
                  GBuffer& gb, bool simd) {

@@ -5,7 +5,6 @@ target_sources(tessera_lighting PRIVATE
   cull_kernels_scalar.cpp
   flat_pass.cpp
   gouraud.cpp
-  kernel_isa.cpp
   light_soa.cpp
   light_terms.cpp
   lighting_pass.cpp
@@ -41,6 +40,6 @@ if(TESSERA_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(cull_kernels_avx512.cpp
                               PROPERTIES COMPILE_OPTIONS
                               "-mavx512f;-mavx2;-mfma;-ffp-contract=off;-Wno-maybe-uninitialized;-Wno-uninitialized")
-  set_source_files_properties(cull_kernels.cpp kernel_isa.cpp shade_tile.cpp
+  set_source_files_properties(cull_kernels.cpp shade_tile.cpp
                               PROPERTIES COMPILE_DEFINITIONS "TESSERA_HAVE_AVX2=1;TESSERA_HAVE_AVX512=1")
 endif()

@@ -1,17 +1,16 @@
-// The instruction sets the lighting pass's SIMD kernels are compiled for
-// (the shading kernel, lighting/shade_tile.h, and the culling kernels,
-// lighting/cull_kernels.h), and which of them this build and CPU can run.
+// The lighting pass's SIMD kernels (the shading kernel, lighting/shade_tile.h,
+// and the culling kernels, lighting/cull_kernels.h) are chosen by the one
+// instruction-set enum of core/isa.h; these names are the lighting layer's
+// words for it.
 #pragma once
 
-#include <string_view>
+#include "core/isa.h"
 
 namespace tessera {
 
-enum class KernelIsa { Scalar, Avx2, Avx512 };
+using KernelIsa = Isa;
 
-std::string_view isaName(KernelIsa isa);
-// The widest kernel this build has and this CPU runs.
-KernelIsa bestKernelIsa();
-bool kernelAvailable(KernelIsa isa);
+inline KernelIsa bestKernelIsa() { return bestIsa(); }
+inline bool kernelAvailable(KernelIsa isa) { return isaAvailable(isa); }
 
 }  // namespace tessera
