@@ -2,24 +2,15 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 
 #include <tbb/parallel_for.h>
 
+#include "core/stopwatch.h"
 #include "gbuffer/pass_clock.h"
 #include "gbuffer/raster_tile.h"
 #include "gbuffer/resolve.h"
 
 namespace tessera {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-}  // namespace
 
 double GBufferPassStats::singleThreadFraction(int threads) const {
   if (threads < 2 || total_ms <= 0.0) return 1.0;
@@ -37,7 +28,7 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
                                      const RasterSettings& settings, GBuffer& gbuffer) {
   GBufferPassStats stats;
   raster::PassClock clock;
-  const auto start = Clock::now();
+  const Stopwatch start;
   {
     // A fresh buffer is filled (first touched) in parallel by core/plane; a
     // reused one is left as it is, since each tile task clears and writes
@@ -45,18 +36,18 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
     raster::BusyScope busy(&clock);
     gbuffer.reshape(camera.width, camera.height, settings.gouraud);
   }
-  stats.allocate_ms = msSince(start);
+  stats.allocate_ms = start.ms();
 
-  auto t0 = Clock::now();
+  Stopwatch t0;
   const raster::TileGrid grid(camera.width, camera.height, settings.tile_size);
   const int64_t cpu_before_bin = clock.cpu_ns.load();
   raster::binTriangles(geometry, grid, bins_, &clock);
   const raster::BinnedFrame& frame = bins_;
   stats.bins = frame.stats;
-  stats.bin_ms = msSince(t0);
+  stats.bin_ms = t0.ms();
   stats.bin_cpu_ms = double(clock.cpu_ns.load() - cpu_before_bin) * 1e-6;
 
-  t0 = Clock::now();
+  t0.restart();
   std::atomic<uint64_t> fragments{0};
   raster::PassClock walk_clock, resolve_clock;
   // One task per tile (grain 1): tiles are uneven, so let oneTBB balance them.
@@ -80,9 +71,9 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
     raster::resolveTile(geometry, camera, raster::tileRect(grid, tile), gbuffer,
                         settings.isa == raster::RasterIsa::Avx512);
   });
-  stats.raster_ms = msSince(t0);
+  stats.raster_ms = t0.ms();
   stats.fragments = fragments.load();
-  stats.total_ms = msSince(start);
+  stats.total_ms = start.ms();
   stats.busy_ms = double(clock.busy_ns.load()) * 1e-6;
   stats.cpu_ms = double(clock.cpu_ns.load()) * 1e-6;
   stats.walk_cpu_ms = double(walk_clock.cpu_ns.load()) * 1e-6;

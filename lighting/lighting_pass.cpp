@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cstring>
 #include <memory>
 
@@ -10,6 +9,7 @@
 
 #include "core/check.h"
 #include "core/denormals.h"
+#include "core/stopwatch.h"
 #include "lighting/light_soa.h"
 #include "lighting/shade_point.h"
 #include "lighting/tile_bounds.h"
@@ -17,11 +17,6 @@
 namespace tessera {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 SurfacePoint surfaceAt(const GBuffer& gb, const FrameCamera& camera, size_t p) {
   SurfacePoint sp;
@@ -186,7 +181,7 @@ LightingStats LightingPass::prepare(const GBuffer& gb, const FrameCamera& camera
   options_ = options;
   grid_ = LightingTileGrid(gb.width, gb.height, std::clamp(options.tile_size, 4, 32));
   LightingStats stats;
-  auto t0 = Clock::now();
+  Stopwatch t0;
   // Without culling no list reads the bounds; only clusters read slice masks.
   if (options.culling == CullingMode::None) {
     bounds_.clear();
@@ -194,11 +189,11 @@ LightingStats LightingPass::prepare(const GBuffer& gb, const FrameCamera& camera
     computeTileDepthBounds(gb, grid_, options.isa, options.culling == CullingMode::Clusters,
                            bounds_);
   }
-  stats.bounds_ms = msSince(t0);
+  stats.bounds_ms = t0.ms();
 
-  t0 = Clock::now();
+  t0.restart();
   buildTileLightLists(lights, camera, grid_, bounds_, options.culling, options.isa, lists_);
-  stats.cull_ms = msSince(t0);
+  stats.cull_ms = t0.ms();
   soa_ = makeLightSoA(lights);
   return stats;
 }
@@ -218,7 +213,7 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
   out.resizeUninitialized(gb.width, gb.height);
   if (light_count) light_count->resizeUninitialized(gb.pixelCount());
 
-  auto t0 = Clock::now();
+  Stopwatch t0;
   std::atomic<uint64_t> evaluations{0}, covered{0};
   tbb::parallel_for(0, grid.count(), [&](int tile) {
     const int x0 = (tile % grid.tiles_x) * grid.tile, y0 = (tile / grid.tiles_x) * grid.tile;
@@ -255,7 +250,7 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
     covered += tile_covered;
     evaluations += tile_covered * count;
   });
-  stats.shade_ms = msSince(t0);
+  stats.shade_ms = t0.ms();
   stats.light_pixel_evaluations = evaluations.load();
   stats.covered_pixels = covered.load();
   return stats;
