@@ -17,7 +17,6 @@
 namespace tessera {
 namespace {
 
-
 SurfacePoint surfaceAt(const GBuffer& gb, const FrameCamera& camera, size_t p) {
   SurfacePoint sp;
   sp.position = gb.position.get(p);
