@@ -14,6 +14,7 @@
 #include <tessera/renderer.h>
 
 #include "random_triangles.h"
+#include "sanitized.h"
 
 namespace tessera {
 namespace {
@@ -295,17 +296,7 @@ size_t residentBytes() {
 // 50 frames at 1080p through one Renderer: what the first frame made
 // resident is all a steady frame needs, and the last frame is identical to
 // a fresh render (the sequence test above compares every frame).
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+using testing::kSanitized;
 
 TEST(Renderer, FiftyFramesAt1080pKeepResidentMemoryFlat) {
   if (residentBytes() == 0) GTEST_SKIP() << "no /proc/self/statm to read resident memory from";
