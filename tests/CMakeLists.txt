@@ -35,6 +35,7 @@ add_executable(tessera_tests
   reference/materials.cpp
   reference/reference_renderer.cpp
   reference/scenes.cpp
+  reference/screen_bins.cpp
   reference/textures.cpp
   reference/variants.cpp
   reference/world_triangles.cpp

@@ -23,6 +23,9 @@
 #include <nlohmann/json.hpp>
 
 #include "base64.h"
+#include "reference/exr_planes.h"
+#include "reference/reference_renderer.h"
+#include <tessera/gltf.h>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -652,15 +655,40 @@ TEST_F(BadInput, NoMeshesRendersAnEmptyImageWithAWarning) {
   EXPECT_EQ(summarize(out_ / "o.exr").coverage, 0.0);
 }
 
+// A scene with no lights and no ambient gets the default rig: the image is
+// the reference renderer's with the rig built from its definition (ambient
+// 0.1, a white distant light along normalize(f - 0.5 u + 0.25 r)), at every
+// pixel, and differs from the rig's ambient alone. Was satisfied by any
+// red above zero, which the rig's ambient alone gives.
 TEST_F(BadInput, NoLightsUsesTheDefaultRigWithAWarning) {
   SceneSpec spec;
   spec.light = false;
-  const CliRun r = render(write("nolight.gltf", spec.document()));
+  const fs::path file = write("nolight.gltf", spec.document());
+  const CliRun r = render(file);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("default light rig"), std::string::npos) << r.err;
-  const ExrSummary s = summarize(out_ / "o.exr");
-  EXPECT_GT(s.coverage, 0.5);
-  EXPECT_GT(s.r, 0.0f);  // lit by the rig
+  tessera::Expected<tessera::LoadedScene> loaded = tessera::loadGltf(file);
+  ASSERT_TRUE(loaded.ok());
+  reference::RefSettings s;
+  s.width = s.height = 32;
+  const reference::RefFrame ref = reference::renderReference(loaded->scene, s);
+  const reference::ExrPlanes exr = reference::readExr(out_ / "o.exr", {"R", "G", "B", "A"});
+  size_t compared = 0, beyond_ambient = 0;
+  for (size_t i = 0; i < ref.px.size(); ++i) {
+    const reference::RefPixel& p = ref.px[i];
+    if (p.ambiguous || !p.covered) continue;
+    ++compared;
+    const char* names[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) {
+      const double want = ref.images[0].rgb[i][c];
+      // tests/reference/compare.h's colour tolerance.
+      EXPECT_NEAR(exr.planes.at(names[c])[i], want, 1e-4 + 3e-4 * std::abs(want)) << "pixel " << i;
+    }
+    // The rig's distant light, not its ambient, makes most of the colour.
+    if (ref.images[0].rgb[i].x > 2.0 * (p.k.ke.x + 0.1 * p.k.ka.x)) ++beyond_ambient;
+  }
+  EXPECT_GT(compared, ref.px.size() / 2);
+  EXPECT_GT(beyond_ambient, compared / 2);
 }
 
 TEST_F(BadInput, NoDefaultLightsLeavesAmbientAndEmissionOnly) {

@@ -11,6 +11,10 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <tessera/gltf.h>
+
+#include "reference/exr_planes.h"
+#include "reference/reference_renderer.h"
 
 namespace fs = std::filesystem;
 
@@ -136,13 +140,68 @@ TEST_F(Cli, UnwritableOutputIsAnOutputErrorAndLeavesNoFile) {
   EXPECT_EQ(fileCount(), 0u);
 }
 
-TEST_F(Cli, DefaultCameraTakesFovAndLookFromLookAt) {
+// --camera default with --fov, --look-from and --look-at: the EXR's colour
+// and depth are the reference renderer's for the camera those options
+// describe (docs/scene-conventions.md, "Default framing"): eye (0, 1, 8),
+// looking at (0, 1, 0) with world +Y up, yfov 60 degrees, clip planes from
+// dist = |centre - eye|. Was DefaultCameraTakesFovAndLookFromLookAt, which
+// checked the exit code and that a file existed.
+TEST_F(Cli, DefaultCameraOptionsGiveTheDocumentedView) {
   const std::string out = path("cam.exr");
   CliRun r = run(std::string("render ") + kRoom + " -o " + out +
-                 " --quiet --width 32 --height 24 --camera default --fov 60 --look-from 0,1,8"
-                 " --look-at 0,1,0");
-  EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(fs::exists(out));
+                 " --quiet --width 80 --height 60 --aov z --camera default --fov 60"
+                 " --look-from 0,1,8 --look-at 0,1,0");
+  ASSERT_EQ(r.code, 0) << r.err;
+  tessera::Expected<tessera::LoadedScene> loaded = tessera::loadGltf(kRoom);
+  ASSERT_TRUE(loaded.ok());
+  tessera::Scene scene = loaded->scene;
+  // The camera the options describe, built here from the formulas.
+  const glm::dvec3 eye(0, 1, 8), target(0, 1, 0);
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const tessera::MeshInstance& inst : scene.instances) {
+    for (const tessera::Vec3& p : scene.meshes[inst.mesh].positions) {
+      const glm::dvec3 w(glm::dmat4(inst.object_to_world) * glm::dvec4(glm::dvec3(p), 1.0));
+      lo = glm::min(lo, w);
+      hi = glm::max(hi, w);
+    }
+  }
+  const glm::dvec3 centre = (lo + hi) / 2.0;
+  const double radius = glm::length(hi - lo) / 2.0, dist = glm::length(centre - eye);
+  const glm::dvec3 f = glm::normalize(target - eye), right = glm::normalize(glm::cross(f, {0, 1, 0}));
+  const glm::dvec3 up = glm::cross(right, f);
+  tessera::Camera cam;
+  cam.yfov = float(60.0 * 3.14159265358979323846 / 180.0);
+  cam.znear = float(std::max((dist - radius) / 2.0, std::max(dist, radius) * 1e-4));
+  cam.zfar = float(1.5 * (dist + radius));
+  cam.camera_to_world = tessera::Mat4(glm::dmat4(glm::dvec4(right, 0), glm::dvec4(up, 0),
+                                                 glm::dvec4(-f, 0), glm::dvec4(eye, 1)));
+  scene.camera = cam;
+  reference::RefSettings s;
+  s.width = 80;
+  s.height = 60;
+  const reference::RefFrame ref = reference::renderReference(scene, s);
+  const reference::ExrPlanes exr = reference::readExr(out, {"R", "G", "B", "A", "Z"});
+  ASSERT_EQ(exr.width, 80);
+  ASSERT_EQ(exr.height, 60);
+  size_t compared = 0, wrong = 0;
+  for (size_t i = 0; i < ref.px.size(); ++i) {
+    const reference::RefPixel& p = ref.px[i];
+    if (p.ambiguous || ref.images[0].unsure[i]) continue;
+    ASSERT_EQ(exr.planes.at("A")[i], p.covered ? 1.0f : 0.0f) << "pixel " << i;
+    if (!p.covered) continue;
+    ++compared;
+    // Tolerances of tests/reference/compare.h: depth 4e-6 of itself, colour
+    // 3e-4 relative plus 1e-4.
+    const double z = exr.planes.at("Z")[i];
+    if (std::abs(z - p.view_depth) > 4e-6 * p.view_depth) ++wrong;
+    const char* names[3] = {"R", "G", "B"};
+    for (int c = 0; c < 3; ++c) {
+      const double want = ref.images[0].rgb[i][c];
+      if (std::abs(exr.planes.at(names[c])[i] - want) > 1e-4 + 3e-4 * std::abs(want)) ++wrong;
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+  EXPECT_GT(compared, ref.px.size() / 2);
 }
 
 TEST_F(Cli, RendersExrPngAndStats) {

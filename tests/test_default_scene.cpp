@@ -1,9 +1,12 @@
 // The default scene in assets/ loads with the counts its generator
-// (assets/make_default_scene.py) prints, and renders lit.
+// (assets/make_default_scene.py) prints, and renders as the reference
+// renderer does.
 #include <gtest/gtest.h>
 
 #include <tessera/gltf.h>
 #include <tessera/renderer.h>
+
+#include "reference/compare.h"
 
 namespace tessera {
 namespace {
@@ -32,27 +35,26 @@ TEST(DefaultScene, LoadsWithTheGeneratorsCounts) {
   EXPECT_GT(s.ambient.x, 0.0f);
 }
 
-TEST(DefaultScene, RendersFullyCoveredAndLit) {
+// The whole frame against the reference renderer (tests/reference/): two
+// point lights, a spot and a distant light, metallic-roughness materials
+// with extras.phong overrides, emissive lamps, double-sided walls seen from
+// inside. (Was RendersFullyCoveredAndLit: any mean in (0.15, 0.9) passed.)
+TEST(DefaultScene, RendersAsTheReferenceRendererDoes) {
   Expected<LoadedScene> loaded = loadGltf(kRoom);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
-  RenderSettings settings;
-  settings.width = 192;
-  settings.height = 108;
-  Expected<Frame> frame = render(loaded->scene, settings);
+  reference::RefSettings s;
+  s.width = 160;
+  s.height = 90;
+  s.variants = {reference::Variant::Phong, reference::Variant::Flat};
+  Expected<Frame> frame = render(loaded->scene, reference::librarySettings(s));
   ASSERT_TRUE(frame.ok()) << frame.error().message;
   EXPECT_TRUE(frame->warnings.empty());
-  const RgbaImage& img = *frame->image(ShadingVariant::Phong);
-  // The camera is inside the room: every pixel sees a surface, and the
-  // picture is neither black nor blown out.
-  double sum = 0.0;
-  for (size_t i = 0; i < img.r.size(); ++i) {
-    ASSERT_EQ(img.a[i], 1.0f) << "pixel " << i << " is background";
-    ASSERT_TRUE(std::isfinite(img.r[i]) && std::isfinite(img.g[i]) && std::isfinite(img.b[i]));
-    sum += (img.r[i] + img.g[i] + img.b[i]) / 3.0;
-  }
-  const double mean = sum / double(img.r.size());
-  EXPECT_GT(mean, 0.15);
-  EXPECT_LT(mean, 0.9);
+  const reference::RefFrame ref = reference::renderReference(loaded->scene, s);
+  // The camera is inside the room: every pixel the reference is sure of sees a surface.
+  size_t background = 0;
+  for (const reference::RefPixel& p : ref.px) background += !p.covered && !p.ambiguous;
+  EXPECT_EQ(background, 0u);
+  reference::compareFrames(*frame, ref, reference::Tolerances{}, "default scene");
 }
 
 }  // namespace

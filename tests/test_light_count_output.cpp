@@ -1,6 +1,7 @@
 // The light-count AOV (lightcount.Y) and its heat map: counts are the tile
 // list lengths, conservative against a brute-force count of the lights that
 // reach each pixel, and reach the files intact.
+#include <algorithm>
 #include <filesystem>
 #include <random>
 
@@ -131,11 +132,45 @@ TEST_F(LightCountFiles, HeatmapIsBlackOnBackgroundAndRedAtTheMaximum) {
   EXPECT_TRUE(saw_top);
 }
 
-TEST(Heatmap, RampRunsFromDarkBlueToRed) {
-  EXPECT_EQ(heatmapColour(0.0f), Vec3(0.05f, 0.05f, 0.45f));
-  EXPECT_EQ(heatmapColour(1.0f), Vec3(0.85f, 0.0f, 0.0f));
-  EXPECT_EQ(heatmapColour(2.0f), heatmapColour(1.0f));  // clamped
-  EXPECT_EQ(heatmapColour(0.75f), Vec3(1.0f, 0.9f, 0.0f));  // yellow three quarters up
+// HSV hue in degrees of a colour with a dominant channel.
+double hue(const Vec3& c) {
+  const double r = c.x, g = c.y, b = c.z;
+  const double mx = std::max({r, g, b}), mn = std::min({r, g, b}), d = mx - mn;
+  if (d <= 0.0) return -1.0;
+  double h;
+  if (mx == r) h = 60.0 * std::fmod((g - b) / d + 6.0, 6.0);
+  else if (mx == g) h = 60.0 * ((b - r) / d + 2.0);
+  else h = 60.0 * ((r - g) / d + 4.0);
+  return h >= 359.999 ? 0.0 : h;
+}
+
+// The ramp as output.h describes it: dark blue at the bottom through green
+// and yellow to red at the top, continuous, its hue only ever turning from
+// blue toward red, clamped outside [0, 1]. Was RampRunsFromDarkBlueToRed,
+// which restated the stops' constants.
+TEST(Heatmap, RampTurnsSteadilyFromDarkBlueThroughGreenAndYellowToRed) {
+  const Vec3 bottom = heatmapColour(0.0f), top = heatmapColour(1.0f);
+  EXPECT_NEAR(hue(bottom), 240.0, 5.0) << "blue";
+  EXPECT_LT(0.2126 * bottom.x + 0.7152 * bottom.y + 0.0722 * bottom.z, 0.15) << "dark";
+  EXPECT_NEAR(hue(top), 0.0, 5.0) << "red";
+  EXPECT_EQ(heatmapColour(-1.0f), bottom);
+  EXPECT_EQ(heatmapColour(2.0f), top);
+  bool green = false, yellow = false;
+  double previous = hue(bottom);
+  Vec3 last = bottom;
+  constexpr int kSteps = 10000;
+  for (int i = 1; i <= kSteps; ++i) {
+    const Vec3 c = heatmapColour(float(i) / kSteps);
+    EXPECT_LT(glm::length(c - last), 0.01f) << "jump at t = " << float(i) / kSteps;
+    const double h = hue(c);
+    EXPECT_LE(h, previous + 1e-3) << "the hue turns back at t = " << float(i) / kSteps;
+    green = green || std::abs(h - 120.0) < 10.0;
+    yellow = yellow || std::abs(h - 60.0) < 10.0;
+    previous = h;
+    last = c;
+  }
+  EXPECT_TRUE(green);
+  EXPECT_TRUE(yellow);
 }
 
 }  // namespace

@@ -16,6 +16,8 @@
 #include "lighting/lighting_pass.h"
 #include "lighting/tile_bounds.h"
 #include "lighting_fixtures.h"
+#include "reference/camera_rays.h"
+#include "reference/lighting.h"
 
 namespace tessera {
 namespace {
@@ -119,56 +121,116 @@ TEST(LightCulling, LightListsAreIdenticalForAnyThreadCount) {
   }
 }
 
-// The lists by their definition (cull.h), one light and one tile at a time
-// through TileDepthBounds' own tests.
-TileLightLists referenceLists(const LightSet& lights, const FrameCamera& camera,
-                              const LightingTileGrid& grid,
-                              const std::vector<TileDepthBounds>& bounds, CullingMode mode) {
-  std::vector<std::vector<uint32_t>> per_tile(size_t(grid.count()));
-  for (size_t i = 0; i < lights.lights.size(); ++i) {
-    const std::optional<LightRect> r = lightTileRect(lights.lights[i], camera, grid);
-    if (!r) continue;
-    for (int ty = r->ty0; ty <= r->ty1; ++ty) {
-      for (int tx = r->tx0; tx <= r->tx1; ++tx) {
-        const size_t t = size_t(ty * grid.tiles_x + tx);
-        const TileDepthBounds& b = bounds[t];
-        if (b.empty() || r->hi < b.z_min || r->lo > b.z_max) continue;
-        if (mode == CullingMode::Clusters && !(b.sliceMask(r->lo, r->hi) & b.slice_mask)) continue;
-        per_tile[t].push_back(uint32_t(i));
+// The lists by what they are for, computed without the culling code: with
+// the influence radius and spot cone of docs/shading-model.md in double
+// (tests/reference/lighting.h), a light that reaches a covered pixel of a
+// tile must be in that tile's list; and a listed light's sphere must meet
+// the tile's frustum between the tile's nearest and farthest surface
+// (its four side planes grown by a pixel, the depth range by 1e-4 of
+// itself, the radius by 1e-3: the stated float margins, doubled). Clusters
+// list a subset of tiles'. Was LightListsAreTheReferencesForEveryInstructionSet,
+// whose reference lists came from lightTileRect, the scalar build of the
+// kernel under test.
+class CullingKernel : public ::testing::TestWithParam<KernelIsa> {};
+
+TEST_P(CullingKernel, ListsHoldEveryLightThatReachesATileAndNoneThatCannot) {
+  const KernelIsa isa = GetParam();
+  if (!kernelAvailable(isa)) GTEST_SKIP() << isaName(isa) << " is not built or this CPU lacks it";
+  constexpr int kW = 320, kH = 180;
+  const testing::LitScene ls = testing::rasterize(testing::randomLitScene(23, 3000), kW, kH);
+  const LightSet lights = prepareLights(ls.scene.lights, ls.scene.ambient, AmbientMode::Seed);
+  const reference::RefCamera cam = reference::makeCamera(ls.scene, kW, kH, false);
+  const reference::LightRig rig =
+      reference::makeRig(ls.scene, false, true, cam.forward, cam.up, cam.right);
+  ASSERT_EQ(rig.lights.size(), lights.lights.size());
+  const GBuffer& gb = ls.gbuffer;
+  for (int tile : {4, 16, 32}) {
+    const LightingTileGrid grid(kW, kH, tile);
+    const auto bounds = computeTileDepthBounds(gb, grid);
+    const TileLightLists tiles = buildTileLightLists(lights, ls.camera, grid, bounds, CullingMode::Tiles, isa);
+    const TileLightLists clusters =
+        buildTileLightLists(lights, ls.camera, grid, bounds, CullingMode::Clusters, isa);
+    size_t reached = 0;
+    for (int ty = 0; ty < grid.tiles_y; ++ty) {
+      for (int tx = 0; tx < grid.tiles_x; ++tx) {
+        const int t = ty * grid.tiles_x + tx;
+        SCOPED_TRACE(::testing::Message() << isaName(isa) << " tile size " << tile << " tile " << tx << "," << ty);
+        const std::vector<uint32_t> listed(tiles.begin(t), tiles.begin(t) + tiles.count(t));
+        const std::vector<uint32_t> in_clusters(clusters.begin(t), clusters.begin(t) + clusters.count(t));
+        ASSERT_TRUE(std::is_sorted(listed.begin(), listed.end()));
+        ASSERT_TRUE(std::includes(listed.begin(), listed.end(), in_clusters.begin(), in_clusters.end()));
+        // The tile's pixels: world positions and the view-depth range.
+        double z_lo = reference::kInf, z_hi = -reference::kInf;
+        std::vector<reference::D3> points;
+        for (int y = ty * tile; y < std::min(kH, (ty + 1) * tile); ++y) {
+          for (int x = tx * tile; x < std::min(kW, (tx + 1) * tile); ++x) {
+            const size_t i = gb.index(x, y);
+            if (!isCovered(gb.visibility[i])) continue;
+            const reference::D3 p(gb.position.x[i], gb.position.y[i], gb.position.z[i]);
+            points.push_back(p);
+            z_lo = std::min(z_lo, cam.viewDepth(p));
+            z_hi = std::max(z_hi, cam.viewDepth(p));
+          }
+        }
+        for (size_t k = 0; k < rig.lights.size(); ++k) {
+          const reference::RefLight& l = rig.lights[k];
+          if (l.type == LightType::Distant) {
+            if (!points.empty()) {
+              EXPECT_TRUE(std::binary_search(listed.begin(), listed.end(), uint32_t(k)));
+            }
+            continue;
+          }
+          bool reaches = false;
+          for (const reference::D3& p : points) {
+            const double d = glm::length(l.q - p);
+            if (!(d < l.radius * (1.0 - 1e-4))) continue;
+            if (l.type == LightType::Spot &&
+                !(glm::dot((p - l.q) / d, l.s) > l.cos_outer + 1e-4)) continue;
+            reaches = true;
+            break;
+          }
+          for (const std::vector<uint32_t>* list : {&listed, &in_clusters}) {
+            if (reaches) {
+              ++reached;
+              EXPECT_TRUE(std::binary_search(list->begin(), list->end(), uint32_t(k)))
+                  << "light " << k << " reaches a pixel of the tile but is not listed";
+            }
+          }
+          if (!std::binary_search(listed.begin(), listed.end(), uint32_t(k))) continue;
+          // Listed: its sphere meets the tile's frustum slab.
+          ASSERT_FALSE(points.empty()) << "light " << k << " listed in an empty tile";
+          const reference::D3 c = l.q - cam.eye;
+          const double X = glm::dot(c, cam.right), Y = glm::dot(c, cam.up), Z = glm::dot(c, cam.forward);
+          // A spot light may be bounded by a tighter sphere around its cone
+          // (lightBound): no larger than the influence ball, and holding its
+          // apex, so inside the ball of twice the radius.
+          const double r = l.radius * (l.type == LightType::Spot ? 2.0 : 1.0) * (1.0 + 1e-3);
+          EXPECT_GE(Z + r, z_lo * (1.0 - 1e-4)) << "light " << k << " wholly in front of the tile, type " << int(l.type);
+          EXPECT_LE(Z - r, z_hi * (1.0 + 1e-4)) << "light " << k << " wholly behind the tile";
+          // A sphere reaching the eye plane projects without bound: listing it
+          // anywhere is conservative.
+          if (Z - r <= 1e-3 * r) continue;
+          auto ndc_x = [&](double px) { return (2.0 * px / kW - 1.0) * cam.half_w; };
+          auto ndc_y = [&](double py) { return (1.0 - 2.0 * py / kH) * cam.half_h; };
+          const double a0 = ndc_x(tx * tile - 1.0), a1 = ndc_x(std::min(kW, (tx + 1) * tile) + 1.0);
+          const double b0 = ndc_y(std::min(kH, (ty + 1) * tile) + 1.0), b1 = ndc_y(ty * tile - 1.0);
+          // Signed distances to the planes X = a Z and Y = b Z (inside positive).
+          EXPECT_GE((X - a0 * Z) / std::sqrt(1 + a0 * a0), -r) << "light " << k << " left of the tile";
+          EXPECT_GE((a1 * Z - X) / std::sqrt(1 + a1 * a1), -r) << "light " << k << " right of the tile, type " << int(l.type);
+          EXPECT_GE((Y - b0 * Z) / std::sqrt(1 + b0 * b0), -r) << "light " << k << " below the tile";
+          EXPECT_GE((b1 * Z - Y) / std::sqrt(1 + b1 * b1), -r) << "light " << k << " above the tile";
+        }
       }
     }
+    EXPECT_GT(reached, size_t(grid.count())) << "the lights reach the tiles";
   }
-  TileLightLists out;
-  out.offsets.push_back(0);
-  for (const auto& list : per_tile) {
-    out.lights.insert(out.lights.end(), list.begin(), list.end());
-    out.offsets.push_back(uint32_t(out.lights.size()));
-  }
-  return out;
 }
 
-// The per-tile tests run in SIMD kernels: every instruction set gives the
-// reference's lists, for tiles narrower and wider than a vector.
-TEST(LightCulling, LightListsAreTheReferencesForEveryInstructionSet) {
-  const testing::LitScene ls = testing::rasterize(testing::randomLitScene(23, 5000), 320, 180);
-  const LightSet lights = prepareLights(ls.scene.lights, ls.scene.ambient, AmbientMode::Seed);
-  for (int tile : {4, 16, 32}) {
-    const LightingTileGrid grid(320, 180, tile);
-    const auto bounds = computeTileDepthBounds(ls.gbuffer, grid);
-    for (CullingMode mode : {CullingMode::Tiles, CullingMode::Clusters}) {
-      const TileLightLists want = referenceLists(lights, ls.camera, grid, bounds, mode);
-      ASSERT_GT(want.lights.size(), size_t(grid.count()));  // the scene lights tiles
-      for (KernelIsa isa : {KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512}) {
-        if (!kernelAvailable(isa)) continue;
-        SCOPED_TRACE(::testing::Message() << isaName(isa) << " " << cullingName(mode) << " tile "
-                                        << tile);
-        const TileLightLists got = buildTileLightLists(lights, ls.camera, grid, bounds, mode, isa);
-        EXPECT_EQ(got.offsets, want.offsets);
-        EXPECT_EQ(got.lights, want.lights);
-      }
-    }
-  }
-}
+INSTANTIATE_TEST_SUITE_P(EveryIsa, CullingKernel,
+                         ::testing::Values(KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512),
+                         [](const ::testing::TestParamInfo<KernelIsa>& i) {
+                           return std::string(isaName(i.param));
+                         });
 
 // A rect of the whole image contains every point; this bounds it from the
 // other side. The sphere's exact projection, in double, grown by twice the

@@ -816,14 +816,9 @@ TEST(Toon, QuantizedDiffuseHasExactlyBandsLevels) {
   }
 }
 
-TEST(Toon, DefaultsAreFourBandsAndHalfThreshold) {
-  const ShadingSettings settings;
-  EXPECT_EQ(settings.toon.bands, 4);
-  EXPECT_EQ(settings.toon.specular_threshold, 0.5f);
-  EXPECT_EQ(settings.specular, SpecularModel::Phong);
-  EXPECT_EQ(settings.blinn_scale, 4.0f);
-  EXPECT_EQ(settings.ambient, AmbientMode::Seed);
-}
+// (Toon.DefaultsAreFourBandsAndHalfThreshold, which restated the constants,
+// is replaced by ReferenceFrames.DefaultSettingsAreTheDocumentedDefaults:
+// a default RenderSettings renders as the documented defaults do.)
 
 TEST(Toon, SpecularIsThresholdedAtHalf) {
   // Toon: S >= 0.5 gives full ks Ls (times f_att), else none; kd = 0.

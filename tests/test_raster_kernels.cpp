@@ -17,6 +17,7 @@
 #include "gbuffer/raster_kernel.h"
 #include "gbuffer/raster_tile.h"
 #include "gbuffer/setup.h"
+#include "lighting/kernel_isa.h"
 
 namespace tessera {
 namespace {
@@ -26,13 +27,6 @@ using raster::SetupResult;
 using raster::TileRect;
 using raster::TriangleSetup;
 
-std::vector<RasterIsa> availableKernels() {
-  std::vector<RasterIsa> out;
-  for (RasterIsa isa : {RasterIsa::Scalar, RasterIsa::Avx2, RasterIsa::Avx512}) {
-    if (raster::rasterIsaAvailable(isa)) out.push_back(isa);
-  }
-  return out;
-}
 
 // Random clip-space triangles (w = 1) of a mix of sizes; `reach` scales how
 // far outside the image vertices may go, in image sizes.
@@ -88,9 +82,10 @@ Target draw(RasterIsa isa, const std::vector<TriangleSetup>& setups, int w, int 
   return t;
 }
 
-void expectSameAsReference(const std::vector<TriangleSetup>& setups, int w, int h, int tile) {
+void expectSameAsReference(RasterIsa isa, const std::vector<TriangleSetup>& setups, int w, int h,
+                           int tile) {
   const Target ref = draw(RasterIsa::Reference, setups, w, h, tile);
-  for (RasterIsa isa : availableKernels()) {
+  {
     const Target got = draw(isa, setups, w, h, tile);
     const std::string what = std::string(raster::rasterIsaName(isa)) + " image " +
                              std::to_string(w) + "x" + std::to_string(h) + " tile " +
@@ -111,22 +106,50 @@ void expectSameAsReference(const std::vector<TriangleSetup>& setups, int w, int 
   }
 }
 
-TEST(RasterKernels, EveryKernelIsBuiltAndTheBestOneIsAvailable) {
-  EXPECT_TRUE(raster::rasterIsaAvailable(raster::bestRasterIsa()));
-  EXPECT_FALSE(availableKernels().empty());
+// Which kernels this CPU runs, asked of the compiler's own CPUID check
+// (not the library's): each of those must be built and available, the
+// others not, and the widest must be the one chosen. Was
+// EveryKernelIsBuiltAndTheBestOneIsAvailable, which held whatever was built.
+TEST(RasterKernels, EveryKernelThisCpuRunsIsBuiltAndTheWidestIsChosen) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  const bool avx512 = __builtin_cpu_supports("avx512f");
+#else
+  const bool avx2 = false, avx512 = false;
+#endif
+  EXPECT_TRUE(raster::rasterIsaAvailable(RasterIsa::Reference));
+  EXPECT_TRUE(raster::rasterIsaAvailable(RasterIsa::Scalar));
+  EXPECT_EQ(raster::rasterIsaAvailable(RasterIsa::Avx2), avx2);
+  EXPECT_EQ(raster::rasterIsaAvailable(RasterIsa::Avx512), avx512);
+  EXPECT_EQ(raster::bestRasterIsa(),
+            avx512 ? RasterIsa::Avx512 : avx2 ? RasterIsa::Avx2 : RasterIsa::Scalar);
+  // The lighting and culling kernels (lighting/kernel_isa.h) likewise.
+  EXPECT_TRUE(kernelAvailable(KernelIsa::Scalar));
+  EXPECT_EQ(kernelAvailable(KernelIsa::Avx2), avx2);
+  EXPECT_EQ(kernelAvailable(KernelIsa::Avx512), avx512);
 }
 
-TEST(RasterKernels, MatchReferenceBitForBitOnRandomTriangles) {
+// Each walk is one test instance, skipped where it is not available.
+class RasterKernel : public ::testing::TestWithParam<RasterIsa> {
+ protected:
+  void SetUp() override {
+    if (!raster::rasterIsaAvailable(GetParam()))
+      GTEST_SKIP() << raster::rasterIsaName(GetParam()) << " is not built or this CPU lacks it";
+  }
+};
+
+TEST_P(RasterKernel, MatchReferenceBitForBitOnRandomTriangles) {
   const std::vector<TriangleSetup> setups = randomSetups(160, 96, 3000, 0.3, 42u);
-  for (int tile : {16, 64, 128}) expectSameAsReference(setups, 160, 96, tile);
+  for (int tile : {16, 64, 128}) expectSameAsReference(GetParam(), setups, 160, 96, tile);
 }
 
-TEST(RasterKernels, MatchReferenceOnOddImageAndTileSizes) {
+TEST_P(RasterKernel, MatchReferenceOnOddImageAndTileSizes) {
   const std::vector<TriangleSetup> setups = randomSetups(67, 45, 2000, 0.5, 7u);
-  for (int tile : {8, 13, 37, 1024}) expectSameAsReference(setups, 67, 45, tile);
+  for (int tile : {8, 13, 37, 1024}) expectSameAsReference(GetParam(), setups, 67, 45, tile);
 }
 
-TEST(RasterKernels, MatchReferenceWithVerticesAtTheGuardBand) {
+TEST_P(RasterKernel, MatchReferenceWithVerticesAtTheGuardBand) {
   // A 64x64 image with vertices up to the +-16384 px guard band: edge deltas
   // near 2^23 sub-pixels, the int32 lanes' worst case.
   constexpr int kW = 64, kH = 64;
@@ -148,10 +171,10 @@ TEST(RasterKernels, MatchReferenceWithVerticesAtTheGuardBand) {
       setups.push_back(s);
     }
   }
-  for (int tile : {16, 64}) expectSameAsReference(setups, kW, kH, tile);
+  for (int tile : {16, 64}) expectSameAsReference(GetParam(), setups, kW, kH, tile);
 }
 
-TEST(RasterKernels, TrivialBlocksAndSliversMatchReference) {
+TEST_P(RasterKernel, TrivialBlocksAndSliversMatchReference) {
   // Full-image quads (every block trivially covered) and long slivers.
   constexpr int kW = 96, kH = 80;
   std::vector<TriangleSetup> setups;
@@ -168,8 +191,14 @@ TEST(RasterKernels, TrivialBlocksAndSliversMatchReference) {
   add(0, 0, 96, 0, 0, 80, 0.6f);
   add(96, 0, 96, 80, 0, 80, 0.4f);
   for (int i = 0; i < 50; ++i) add(0.3 * i, 0, 95.7 - 0.1 * i, 79.9, 0.3 * i + 0.01, 0.02, 0.7f);
-  for (int tile : {16, 32, 64}) expectSameAsReference(setups, kW, kH, tile);
+  for (int tile : {16, 32, 64}) expectSameAsReference(GetParam(), setups, kW, kH, tile);
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryIsa, RasterKernel,
+                         ::testing::Values(RasterIsa::Scalar, RasterIsa::Avx2, RasterIsa::Avx512),
+                         [](const ::testing::TestParamInfo<RasterIsa>& i) {
+                           return std::string(raster::rasterIsaName(i.param));
+                         });
 
 }  // namespace
 }  // namespace tessera

@@ -112,5 +112,35 @@ TEST(ReferenceFrames, DefaultRigAndDefaultCameraMetallicRoughness) {
   renderAndCompare(scenes::defaults(), s, tol, "default rig and camera");
 }
 
+// The settings a caller leaves alone are the documented defaults
+// (docs/shading-model.md, section 9): Phong specular, seed ambient, Blinn
+// scale 4 once Blinn-Phong is chosen, toon with 4 bands, the 0.5 specular
+// threshold and 1-pixel outlines at depth 0.05 and normal 0.5. The library
+// renders from a default RenderSettings; the reference from the defaults
+// written out here. Was Toon.DefaultsAreFourBandsAndHalfThreshold, which
+// restated the constants.
+TEST(ReferenceFrames, DefaultSettingsAreTheDocumentedDefaults) {
+  const Scene scene = allLights(false);
+  RefSettings documented = size(200, 112);
+  documented.variants = {Variant::Phong, Variant::Toon};
+  documented.blinn = false;
+  documented.gl_ambient = false;
+  documented.toon_bands = 4;
+  documented.outline = {1, 0.05, 0.5};
+  for (const bool blinn : {false, true}) {
+    tessera::RenderSettings lib;
+    lib.width = documented.width;
+    lib.height = documented.height;
+    lib.variants = {tessera::ShadingVariant::Phong, tessera::ShadingVariant::Toon};
+    if (blinn) lib.shading.specular = tessera::SpecularModel::BlinnPhong;
+    documented.blinn = blinn;
+    documented.blinn_scale = 4.0;
+    tessera::Expected<tessera::Frame> frame = tessera::render(scene, lib);
+    ASSERT_TRUE(frame.ok()) << frame.error().message;
+    compareFrames(*frame, renderReference(scene, documented), {},
+                  blinn ? "defaults with Blinn-Phong" : "defaults");
+  }
+}
+
 }  // namespace
 }  // namespace reference

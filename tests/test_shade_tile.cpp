@@ -1,6 +1,7 @@
 // The SIMD lighting kernel against the exact scalar reference, and the fast
 // exp2/log2/pow it uses against the C library.
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <random>
 #include <string>
@@ -70,9 +71,38 @@ void expectImagesClose(const RgbaImage& a, const RgbaImage& b, double rel, doubl
     ASSERT_EQ(a.a[i], b.a[i]);
   }
   EXPECT_EQ(bad, 0u);
+  if (std::getenv("SHADE_TILE_VERBOSE")) {
+    double worst = 0;
+    for (size_t i = 0; i < a.r.size(); ++i)
+      for (auto ch : {&RgbaImage::r, &RgbaImage::g, &RgbaImage::b})
+        worst = std::max(worst, std::abs((a.*ch)[i] - (b.*ch)[i]) / (std::abs((b.*ch)[i]) + 1e-3));
+    std::printf("worst relative error (floor 1e-3) %.3g\n", worst);
+  }
 }
 
-TEST(ShadeTile, EveryKernelMatchesTheExactScalarPath) {
+// Every kernel is one test instance, skipped (not silently passed) where the
+// build or the CPU lacks its instruction set.
+class ShadeTileKernel : public ::testing::TestWithParam<KernelIsa> {
+ protected:
+  void SetUp() override {
+    if (!kernelAvailable(GetParam()))
+      GTEST_SKIP() << isaName(GetParam()) << " is not built or this CPU lacks it";
+  }
+};
+
+std::string isaLabel(const ::testing::TestParamInfo<KernelIsa>& i) { return std::string(isaName(i.param)); }
+
+// The SIMD kernel against the exact scalar path on the same G-buffer. The
+// kernel's powers are within 1e-5 relative (fast_pow.h); its bases come
+// from reciprocal square roots with one Newton step and fused products,
+// within a few ulp of the scalar ones, and a power alpha multiplies a base's
+// relative error by alpha. Phong: r.v within ~1.2e-7, alpha <= 201 here:
+// 2.4e-5 + 1e-5, so 5e-5. Blinn-Phong: n.h divides by |l + v| =
+// sqrt(2 + 2 l.v), which loses digits as l approaches -v, ~5e-7, and the
+// exponent is 4 x 201: 4e-4 + 1e-5, so 5e-4. The floor 1e-6 covers sums
+// near zero. (Was 1e-3 relative and 1e-5 absolute for both.)
+TEST_P(ShadeTileKernel, MatchesTheExactScalarPath) {
+  const KernelIsa isa = GetParam();
   for (SpecularModel spec : {SpecularModel::Phong, SpecularModel::BlinnPhong}) {
     for (AmbientMode ambient : {AmbientMode::Seed, AmbientMode::OpenGL}) {
       const testing::LitScene ls = testing::rasterize(testing::randomLitScene(11, 120), 200, 120);
@@ -83,20 +113,13 @@ TEST(ShadeTile, EveryKernelMatchesTheExactScalarPath) {
       reference.path = LightingPath::Reference;
       RgbaImage want;
       shadeGBuffer(ls.gbuffer, ls.camera, lights, settings, reference, want);
-      for (KernelIsa isa : {KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512}) {
-        if (!kernelAvailable(isa)) {
-          std::printf("kernel %s not available on this CPU or build\n",
-                      std::string(isaName(isa)).c_str());
-          continue;
-        }
-        SCOPED_TRACE(std::string(isaName(isa)) + (spec == SpecularModel::Phong ? " phong" : " blinn") +
-                     (ambient == AmbientMode::Seed ? " seed" : " gl"));
-        LightingOptions fast;
-        fast.isa = isa;
-        RgbaImage got;
-        shadeGBuffer(ls.gbuffer, ls.camera, lights, settings, fast, got);
-        expectImagesClose(got, want, 1e-3, 1e-5);
-      }
+      SCOPED_TRACE(std::string(isaName(isa)) + (spec == SpecularModel::Phong ? " phong" : " blinn") +
+                   (ambient == AmbientMode::Seed ? " seed" : " gl"));
+      LightingOptions fast;
+      fast.isa = isa;
+      RgbaImage got;
+      shadeGBuffer(ls.gbuffer, ls.camera, lights, settings, fast, got);
+      expectImagesClose(got, want, spec == SpecularModel::Phong ? 5e-5 : 5e-4, 1e-6);
     }
   }
 }
@@ -115,7 +138,7 @@ TEST(ShadeTile, PartialTilesAtTheImageEdgeAreShaded) {
 
 // The gather's helpers against their definitions, for every kernel built:
 // the view vector normalize(eye - p) and ke + ka (La + A) + kd D + ks S.
-TEST(ShadeTile, ViewVectorsAndCompositionMatchTheirFormulas) {
+TEST_P(ShadeTileKernel, ViewVectorsAndCompositionMatchTheirFormulas) {
   std::mt19937 rng(21u);
   std::uniform_real_distribution<float> u(-50.0f, 50.0f), c(0.0f, 2.0f);
   static TileShadingInput in;
@@ -132,12 +155,8 @@ TEST(ShadeTile, ViewVectorsAndCompositionMatchTheirFormulas) {
     for (float* f : fields) *f = c(rng);
   }
   const float eye[3] = {3.0f, -7.0f, 120.0f}, ambient[3] = {0.1f, 0.2f, 0.3f};
-  for (KernelIsa isa : {KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512}) {
-    if (!kernelAvailable(isa)) {  // the scalar kernel always is: the test never passes empty
-      std::printf("skipping %s: not built or not supported by this CPU\n",
-                  std::string(isaName(isa)).c_str());
-      continue;
-    }
+  {
+    const KernelIsa isa = GetParam();
     tileViewVectors(isa, eye, in);
     composeTile(isa, ambient, m, sums, in.count, colour);
     for (int i = 0; i < kMaxTilePixels; ++i) {
@@ -160,6 +179,10 @@ TEST(ShadeTile, ViewVectorsAndCompositionMatchTheirFormulas) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryIsa, ShadeTileKernel,
+                         ::testing::Values(KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512),
+                         isaLabel);
 
 }  // namespace
 }  // namespace tessera

@@ -9,9 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <tessera/renderer.h>
-#include "lighting/light_terms.h"
-#include "lighting/shade_point.h"
 #include "lighting_fixtures.h"
+#include "reference/compare.h"
 
 namespace tessera {
 namespace {
@@ -95,67 +94,53 @@ TEST(ShadingVariants, GouraudEqualsPhongWhereEveryPixelCentreIsAVertex) {
   EXPECT_GT(covered, size_t(40 * 40));
 }
 
-TEST(ShadingVariants, GouraudDiffersFromPhongInsideACoarseMesh) {
-  const Frame f = renderVariants(planeScene(46), {ShadingVariant::Phong, ShadingVariant::Gouraud});
-  const RgbaImage& phong = *f.image(ShadingVariant::Phong);
-  const RgbaImage& gouraud = *f.image(ShadingVariant::Gouraud);
-  // Under the light, the highlight falls inside one of two big triangles:
-  // linear interpolation of vertex colours misses it.
-  const size_t p = f.gbuffer.index(20, kSide - 1 - 25);
-  ASSERT_TRUE(isCovered(f.gbuffer.visibility[p]));
-  EXPECT_GT(pixel(phong, p).x, 2.0f * pixel(gouraud, p).x);
+// Two big triangles under a close point light: Phong and Gouraud both as
+// the reference renders them, and far apart (the highlight falls inside a
+// triangle, where interpolated vertex colours miss it). Was
+// GouraudDiffersFromPhongInsideACoarseMesh (one pixel, "2x").
+TEST(ShadingVariants, GouraudAndPhongMatchTheReferenceOnACoarseMesh) {
+  const Scene scene = planeScene(46);
+  reference::RefSettings rs;
+  rs.width = rs.height = kSide;
+  rs.variants = {reference::Variant::Phong, reference::Variant::Gouraud};
+  const Frame f = renderVariants(scene, {ShadingVariant::Phong, ShadingVariant::Gouraud});
+  const reference::RefFrame ref = reference::renderReference(scene, rs);
+  reference::compareFrames(f, ref, reference::Tolerances{}, "coarse plane");
+  // The reference's two variants differ by more than 20% over a good part
+  // of the plane, so matching both is not matching one twice.
+  const reference::RefImage& phong = ref.image(reference::Variant::Phong);
+  const reference::RefImage& gouraud = ref.image(reference::Variant::Gouraud);
+  size_t apart = 0;
+  for (size_t p = 0; p < ref.px.size(); ++p) {
+    if (ref.px[p].covered && std::abs(phong.rgb[p].x - gouraud.rgb[p].x) > 0.2 * phong.rgb[p].x) ++apart;
+  }
+  EXPECT_GT(apart, ref.px.size() / 10);
 }
 
-TEST(ShadingVariants, FlatIsTheSumAtEachPolygonsCentroidWithItsFaceNormal) {
+// Flat: one colour per polygon, constant over it, and the reference's sum
+// at its centroid with its face normal (negated for the back faces of the
+// double-sided boxes). Was FlatIsTheSumAtEachPolygonsCentroidWithItsFaceNormal,
+// whose expectation came from shadePoint, the function the flat pass calls.
+TEST(ShadingVariants, FlatIsTheReferenceSumAtEachPolygonsCentroid) {
   const Scene scene = testing::randomLitScene(8, 12);
-  RenderSettings settings;
-  settings.width = 120;
-  settings.height = 80;
-  settings.variants = {ShadingVariant::Flat};
-  Expected<Frame> frame = render(scene, settings);
+  reference::RefSettings rs;
+  rs.width = 120;
+  rs.height = 80;
+  rs.variants = {reference::Variant::Flat};
+  Expected<Frame> frame = render(scene, reference::librarySettings(rs));
   ASSERT_TRUE(frame.ok());
   const RgbaImage& flat = *frame->image(ShadingVariant::Flat);
-  const LightSet lights = prepareLights(scene.lights, scene.ambient, AmbientMode::Seed);
   std::map<uint32_t, Vec3> seen;
   for (size_t p = 0; p < frame->gbuffer.pixelCount(); ++p) {
     const uint32_t vis = frame->gbuffer.visibility[p];
     if (!isCovered(vis)) continue;
     auto [it, fresh] = seen.emplace(vis, pixel(flat, p));
     ASSERT_EQ(it->second, pixel(flat, p)) << "primitive " << primitiveOf(vis) << " not constant";
-    if (!fresh) continue;
-    // Recompute this polygon's colour from the scene: find its triangle.
-    uint32_t prim = primitiveOf(vis);
-    const MeshInstance* inst = nullptr;
-    for (const MeshInstance& i : scene.instances) {
-      const size_t n = scene.meshes[i.mesh].triangleCount();
-      if (prim < n) {
-        inst = &i;
-        break;
-      }
-      prim -= uint32_t(n);
-    }
-    ASSERT_NE(inst, nullptr);
-    const Mesh& mesh = scene.meshes[inst->mesh];
-    Vec3 q[3];
-    for (int k = 0; k < 3; ++k) {
-      q[k] = Vec3(inst->object_to_world * Vec4(mesh.positions[mesh.indices[3 * prim + k]], 1.0f));
-    }
-    Vec3 n = glm::normalize(glm::cross(q[1] - q[0], q[2] - q[0]));
-    if (isBackFace(vis)) n = -n;
-    const Material& m = scene.materials[mesh.material];
-    SurfacePoint sp;
-    sp.position = (q[0] + q[1] + q[2]) / 3.0f;
-    sp.normal = n;
-    sp.view = glm::normalize(frame->camera.eye - sp.position);
-    sp.ka = m.ambient;
-    sp.kd = m.diffuse;
-    sp.ks = m.specular;
-    sp.ke = m.emission;
-    sp.shininess = m.shininess;
-    const Vec3 want = shadePoint(sp, lights, ShadingSettings{});
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(it->second[c], want[c], 1e-5f + 1e-5f * want[c]);
   }
   EXPECT_GT(seen.size(), 20u);
+  reference::Tolerances tol;
+  tol.min_compared = 0.2;
+  reference::compareFrames(*frame, reference::renderReference(scene, rs), tol, "flat");
 }
 
 // A unit-diffuse sphere under one distant light from the side, nothing else:
@@ -204,26 +189,73 @@ TEST(ShadingVariants, ToonHasExactlyBandsDiffuseLevelsOnASphere) {
   }
 }
 
-TEST(ShadingVariants, ToonOutlinesTheSilhouette) {
-  const Frame f = renderVariants(toonSphere(), {ShadingVariant::Toon}, 4, /*outline=*/1);
-  const RgbaImage& toon = *f.image(ShadingVariant::Toon);
-  const GBuffer& gb = f.gbuffer;
-  size_t silhouette = 0;
-  for (int y = 1; y + 1 < kSide; ++y) {
-    for (int x = 1; x + 1 < kSide; ++x) {
-      const size_t p = gb.index(x, y);
-      if (!isCovered(gb.visibility[p])) continue;
-      const bool edge = !isCovered(gb.visibility[gb.index(x - 1, y)]) ||
-                        !isCovered(gb.visibility[gb.index(x + 1, y)]) ||
-                        !isCovered(gb.visibility[gb.index(x, y - 1)]) ||
-                        !isCovered(gb.visibility[gb.index(x, y + 1)]);
-      if (!edge) continue;
-      ++silhouette;
-      EXPECT_EQ(pixel(toon, p), Vec3(0.0f)) << x << "," << y;
-      EXPECT_EQ(toon.a[p], 1.0f);
+// Toon outlines on boxes in front of a floor: silhouettes against the
+// background, depth jumps between surfaces and creases where only the
+// normal turns, for several widths and thresholds, against the reference's
+// outline rule. Each setting must draw lines of every kind it enables, so
+// the thresholds are exercised. Was ToonOutlinesTheSilhouette, which an
+// all-black image passed.
+TEST(ShadingVariants, ToonOutlinesFollowTheDepthAndNormalThresholds) {
+  const Scene scene = testing::randomLitScene(3, 6);
+  struct Case {
+    int width;
+    double depth, normal;
+    bool depth_lines, normal_lines;
+  };
+  for (const Case c : {Case{1, 0.05, 0.5, true, true}, Case{2, 0.3, 0.9, true, true},
+                       Case{1, 0.02, -2.0, true, false}, Case{1, 100.0, 0.5, false, true}}) {
+    reference::RefSettings rs;
+    rs.width = 160;
+    rs.height = 90;
+    rs.variants = {reference::Variant::Toon};
+    rs.outline = {c.width, c.depth, c.normal};
+    const std::string what = "outline width " + std::to_string(c.width) + " depth " +
+                             std::to_string(c.depth) + " normal " + std::to_string(c.normal);
+    Expected<Frame> frame = render(scene, reference::librarySettings(rs));
+    ASSERT_TRUE(frame.ok());
+    const reference::RefFrame ref = reference::renderReference(scene, rs);
+    reference::Tolerances tol;
+    tol.max_skipped = 0.15;  // a wide outline is unsure next to every ambiguous pixel
+    tol.min_compared = 0.5;
+    reference::compareFrames(*frame, ref, tol, what);
+    // Why the reference painted each outline pixel: the background, a depth
+    // jump, or the normal alone.
+    size_t silhouette = 0, depth = 0, normal = 0, lit = 0;
+    const int w = rs.width, h = rs.height;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const reference::RefPixel& P = ref.px[size_t(y * w + x)];
+        if (!P.covered) continue;
+        const reference::D3 rgb = ref.images[0].rgb[size_t(y * w + x)];
+        if (rgb != reference::D3(0.0)) {
+          ++lit;
+          continue;
+        }
+        bool bg = false, dj = false, nt = false;
+        for (int dy = -c.width; dy <= c.width; ++dy) {
+          for (int dx = -c.width; dx <= c.width; ++dx) {
+            if (std::abs(dx) + std::abs(dy) > c.width || (dx == 0 && dy == 0)) continue;
+            if (x + dx < 0 || y + dy < 0 || x + dx >= w || y + dy >= h) continue;
+            const reference::RefPixel& Q = ref.px[size_t((y + dy) * w + x + dx)];
+            if (!Q.covered) bg = true;
+            else if (P.view_depth <= Q.view_depth) {
+              if (Q.view_depth - P.view_depth > c.depth * P.view_depth) dj = true;
+              else if (glm::dot(P.normal, Q.normal) < c.normal) nt = true;
+            }
+          }
+        }
+        silhouette += bg;
+        depth += !bg && dj;
+        normal += !bg && !dj && nt;
+      }
     }
+    EXPECT_GT(silhouette, 20u) << what;
+    EXPECT_GT(lit, 2000u) << what;
+    if (c.depth_lines) EXPECT_GT(depth, 20u) << what;
+    else EXPECT_EQ(depth, 0u) << what;
+    if (c.normal_lines) EXPECT_GT(normal, 20u) << what;
+    else EXPECT_EQ(normal, 0u) << what;
   }
-  EXPECT_GT(silhouette, 50u);
 }
 
 }  // namespace

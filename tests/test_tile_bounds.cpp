@@ -57,14 +57,18 @@ struct Shape {
 constexpr Shape kShapes[] = {{1, 1, 16}, {7, 5, 4}, {33, 17, 16}, {100, 64, 7},
                              {255, 40, 32}, {130, 70, 16}, {64, 33, 8}};
 
-TEST(TileDepthBounds, KernelsEqualTheScalarReferenceBitForBit) {
+// Each kernel is one test instance, skipped where it is not available.
+class TileBoundsKernel : public ::testing::TestWithParam<KernelIsa> {};
+
+TEST_P(TileBoundsKernel, EqualsTheScalarReferenceBitForBit) {
+  const KernelIsa isa = GetParam();
+  if (!kernelAvailable(isa)) GTEST_SKIP() << isaName(isa) << " is not built or this CPU lacks it";
   uint32_t seed = 1;
   for (const Shape& s : kShapes) {
     const GBuffer gb = randomBounds(seed++, s.width, s.height);
     const LightingTileGrid grid(s.width, s.height, s.tile);
     const std::vector<TileDepthBounds> want = computeTileDepthBoundsReference(gb, grid);
-    for (KernelIsa isa : {KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512}) {
-      if (!kernelAvailable(isa)) continue;
+    {
       SCOPED_TRACE(testing::Message() << isaName(isa) << " " << s.width << "x" << s.height
                                       << " tile " << s.tile);
       const auto got = computeTileDepthBounds(gb, grid, isa, true);
@@ -119,6 +123,12 @@ TEST(TileDepthBounds, ReferenceBoundsEveryCoveredPixelAndNothingElse) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryIsa, TileBoundsKernel,
+                         ::testing::Values(KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512),
+                         [](const ::testing::TestParamInfo<KernelIsa>& i) {
+                           return std::string(isaName(i.param));
+                         });
 
 }  // namespace
 }  // namespace tessera

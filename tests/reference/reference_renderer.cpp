@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "intersect.h"
+#include "screen_bins.h"
 
 namespace reference {
 
@@ -19,6 +20,7 @@ struct Tracer {
   const tessera::Scene& scene;
   const RefCamera& cam;
   const std::vector<RefTriangle>& tris;
+  const ScreenBins& bins;
 
   // Both texcoord sets at weights w of triangle t, with their values one
   // pixel step away: where the rays through the neighbouring pixel centres
@@ -45,8 +47,8 @@ struct Tracer {
   Result nearest(double sx, double sy, double fx, double fy) const {
     const Ray ray = cam.ray(sx, sy);
     Result r;
-    for (size_t i = 0; i < tris.size(); ++i) {
-      const RefTriangle& t = tris[i];
+    for (const int i : bins.at(sx, sy)) {
+      const RefTriangle& t = tris[size_t(i)];
       Hit h;
       if (!intersect(ray, t, h) || !(h.t < r.hit.t)) continue;
       const tessera::Material& m = scene.materials[t.material];
@@ -63,7 +65,7 @@ struct Tracer {
         if (at_cutoff.set || u.set) r.ambiguous = true;
         if (a < m.alpha_cutoff) continue;
       }
-      r.tri = int(i);
+      r.tri = i;
       r.hit = h;
       r.back = back;
     }
@@ -89,7 +91,8 @@ RefFrame renderReference(const tessera::Scene& scene, const RefSettings& s) {
   LightingOptions toon = lo;
   toon.toon = true;
 
-  const Tracer tracer{scene, cam, tris};
+  const ScreenBins bins(cam, tris);
+  const Tracer tracer{scene, cam, tris, bins};
   const size_t n = size_t(s.width) * size_t(s.height);
   f.px.resize(n);
   for (Variant v : s.variants) f.images.push_back({v, std::vector<D3>(n, D3(0.0)), std::vector<char>(n, 0)});
