@@ -263,11 +263,12 @@ Status SceneBuilder::visitNode(size_t node_index, const glm::dmat4& world) {
 Status SceneBuilder::build(const LoadOptions& options, const std::string& fallback_name,
                            Scene& scene) {
   if (Status s = checkAsset(); !s.ok()) return s;
+  // First: a KHR_animation_pointer file is refused by name (gltf_animation.cpp).
+  if (Status s = checkAnimationExtensions(); !s.ok()) return s;
   if (Status s = checkIndices(); !s.ok()) return s;
   if (Status s = checkAccessors(); !s.ok()) return s;
   if (Status s = checkImages(); !s.ok()) return s;
   if (Status s = checkExtensions(); !s.ok()) return s;
-  if (Status s = checkAnimationExtensions(); !s.ok()) return s;
   if (Status s = convertMaterials(); !s.ok()) return s;
   if (Status s = checkHierarchy(); !s.ok()) return s;
 

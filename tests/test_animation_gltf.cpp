@@ -216,6 +216,46 @@ TEST(AnimationGltf, LoadsHierarchyAnimationsSkinsAndMorphTargets) {
   EXPECT_FLOAT_EQ(skinned.joint_weights0[0].x, 1.0f);
 }
 
+TEST(AnimationGltf, EightInfluencesReadBothSetsAndNormalizeAcrossThem) {
+  Doc d = animatedDoc();
+  const int j1 = d.add<uint16_t>({1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, "VEC4", kUnsignedShort);
+  // Set 0 weights (1 | 1 | 128/255 twice) plus set 1 (1 | 0 | 2).
+  const int w1 = d.add<float>({1, 0, 0, 0, 0, 0, 0, 0, 2, 0, 0, 0}, "VEC4", kFloat);
+  json& attrs = d.j["meshes"][1]["primitives"][0]["attributes"];
+  attrs["JOINTS_1"] = j1;
+  attrs["WEIGHTS_1"] = w1;
+  Expected<LoadedScene> loaded = load(d.text());
+  ASSERT_TRUE(loaded) << loaded.error().message;
+  const Scene& s = loaded->scene;
+  const Mesh& m = s.meshes[s.instances[s.nodes[4].instances[0]].mesh];
+  ASSERT_EQ(m.joints1.size(), 3u);
+  EXPECT_EQ(m.joints1[0][0], 1);
+  EXPECT_FLOAT_EQ(m.joint_weights0[0].x, 0.5f);
+  EXPECT_FLOAT_EQ(m.joint_weights1[0].x, 0.5f);
+  EXPECT_FLOAT_EQ(m.joint_weights0[1].x, 1.0f);
+  // Vertex 2: 128/255 twice in set 0, 2 in set 1.
+  EXPECT_NEAR(m.joint_weights1[2].x, 2.0 / (2.0 + 256.0 / 255.0), 1e-6);
+  // Vertex 0 at the origin, half on joint 0 (stays) and half on joint 1,
+  // which at t = 1 maps the origin to T(0,1,0) R90 T(0,-1,0) 0 = (1, 1, 0):
+  // the blend is (0.5, 0.5, 0).
+  Scene out;
+  ASSERT_TRUE(poseScene(s, 1.0, {}, out));
+  expectVec3(out.meshes[out.instances[s.nodes[4].instances[0]].mesh].positions[0], {0.5f, 0.5f, 0});
+
+  Doc bad = animatedDoc();
+  bad.j["meshes"][1]["primitives"][0]["attributes"].erase("JOINTS_0");
+  bad.j["meshes"][1]["primitives"][0]["attributes"].erase("WEIGHTS_0");
+  bad.j["meshes"][1]["primitives"][0]["attributes"]["JOINTS_1"] = j1;
+  bad.j["meshes"][1]["primitives"][0]["attributes"]["WEIGHTS_1"] = w1;
+  bad.bin = d.bin;
+  bad.j["accessors"] = d.j["accessors"];
+  bad.j["bufferViews"] = d.j["bufferViews"];
+  Expected<LoadedScene> refused = load(bad.text());
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("JOINTS_1 without JOINTS_0"), std::string::npos)
+      << refused.error().message;
+}
+
 TEST(AnimationGltf, PosesAtATimeMatchClosedForm) {
   Expected<LoadedScene> loaded = load(animatedDoc().text());
   ASSERT_TRUE(loaded) << loaded.error().message;
