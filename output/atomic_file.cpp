@@ -1,10 +1,12 @@
 #include "output/atomic_file.h"
 
+#include <tessera/image_output.h>
 #include <tessera/output.h>
 
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <random>
@@ -32,7 +34,45 @@ std::string randomSuffix(std::random_device& entropy) {
   return suffix;
 }
 
+// The live temporary files, for removeTemporaryOutputFiles(): a slot is
+// free (0), being filled (1), live (2) or removed by a signal handler (3).
+// Enough for every file one frame writes at once; a file that finds no slot
+// is still removed by its destructor, only not by a signal handler.
+constexpr int kSlots = 64;
+struct TempSlot {
+  std::atomic<int> state{0};
+  char path[4096];
+};
+TempSlot g_temp_slots[kSlots];
+static_assert(std::atomic<int>::is_always_lock_free);
+
+int registerTemp(const fs::path& temp) {
+  const std::string& p = temp.native();
+  if (p.size() >= sizeof(TempSlot::path)) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    int expected = 0;
+    if (g_temp_slots[i].state.compare_exchange_strong(expected, 1)) {
+      std::memcpy(g_temp_slots[i].path, p.c_str(), p.size() + 1);
+      g_temp_slots[i].state.store(2, std::memory_order_release);
+      return i;
+    }
+  }
+  return -1;
+}
+
+void unregisterTemp(int& slot) {
+  if (slot >= 0) g_temp_slots[slot].state.store(0, std::memory_order_release);
+  slot = -1;
+}
+
 }  // namespace
+
+void removeTemporaryOutputFiles() noexcept {
+  for (TempSlot& slot : g_temp_slots) {
+    int expected = 2;
+    if (slot.state.compare_exchange_strong(expected, 3)) ::unlink(slot.path);
+  }
+}
 
 Expected<AtomicFile> AtomicFile::create(const fs::path& target) {
   auto fail = [&](std::string problem) {
@@ -58,10 +98,15 @@ Expected<AtomicFile> AtomicFile::create(const fs::path& target) {
   std::random_device entropy;
   for (int attempt = 0; attempt < 100; ++attempt) {
     fs::path temp = folder / ("." + name + ".tmp-" + randomSuffix(entropy));
+    // Listed before it exists, so that no signal finds it unlisted.
+    int slot = registerTemp(temp);
     // Like mkstemp, but mode 0666 lets the umask decide the final permissions
     // (mkstemp's 0600 would survive the rename).
     const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd < 0) {
+      const int err = errno;
+      unregisterTemp(slot);
+      errno = err;
       if (errno == EEXIST) continue;
       const std::string shown = folder.empty() ? "." : folder.string();
       return fail(describeErrno("cannot create a file in \"" + shown + "\"", errno));
@@ -71,24 +116,28 @@ Expected<AtomicFile> AtomicFile::create(const fs::path& target) {
       const int err = errno;
       ::close(fd);
       ::unlink(temp.c_str());
+      unregisterTemp(slot);
       return fail(describeErrno("cannot open a stream", err));
     }
-    return AtomicFile(target, std::move(destination), std::move(temp), stream);
+    return AtomicFile(target, std::move(destination), std::move(temp), stream, slot);
   }
   return fail("cannot find an unused temporary file name");
 }
 
-AtomicFile::AtomicFile(fs::path target, fs::path destination, fs::path temp, std::FILE* stream)
+AtomicFile::AtomicFile(fs::path target, fs::path destination, fs::path temp, std::FILE* stream,
+                       int slot)
     : target_(std::move(target)),
       destination_(std::move(destination)),
       temp_(std::move(temp)),
-      stream_(stream) {}
+      stream_(stream),
+      slot_(slot) {}
 
 AtomicFile::AtomicFile(AtomicFile&& other) noexcept
     : target_(std::move(other.target_)),
       destination_(std::move(other.destination_)),
       temp_(std::exchange(other.temp_, {})),
-      stream_(std::exchange(other.stream_, nullptr)) {}
+      stream_(std::exchange(other.stream_, nullptr)),
+      slot_(std::exchange(other.slot_, -1)) {}
 
 AtomicFile& AtomicFile::operator=(AtomicFile&& other) noexcept {
   if (this != &other) {
@@ -97,6 +146,7 @@ AtomicFile& AtomicFile::operator=(AtomicFile&& other) noexcept {
     destination_ = std::move(other.destination_);
     temp_ = std::exchange(other.temp_, {});
     stream_ = std::exchange(other.stream_, nullptr);
+    slot_ = std::exchange(other.slot_, -1);
   }
   return *this;
 }
@@ -106,6 +156,7 @@ AtomicFile::~AtomicFile() { discard(); }
 void AtomicFile::discard() {
   if (stream_ != nullptr) std::fclose(std::exchange(stream_, nullptr));
   if (!temp_.empty()) ::unlink(std::exchange(temp_, {}).c_str());
+  unregisterTemp(slot_);
 }
 
 Error AtomicFile::error(std::string_view problem) const {
@@ -117,6 +168,7 @@ Status AtomicFile::commit() {
   std::FILE* stream = std::exchange(stream_, nullptr);
   auto fail = [&](std::string problem) {
     ::unlink(std::exchange(temp_, {}).c_str());
+    unregisterTemp(slot_);
     return error(problem);
   };
 
@@ -141,6 +193,7 @@ Status AtomicFile::commit() {
     return fail(describeErrno("cannot rename the finished file into place", errno));
   }
   temp_.clear();
+  unregisterTemp(slot_);
 
   // Best effort: the file is already in place, and a failed folder sync only
   // risks losing the rename in a crash.

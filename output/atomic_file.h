@@ -6,6 +6,10 @@
 // it over the target. If commit() is never reached or fails, the temporary
 // file is removed and an existing target is left as it was. Every failure
 // is an ErrorKind::Output error "<target>: <problem>".
+//
+// Every live temporary file is also listed in a fixed, lock-free registry,
+// so that a signal handler can remove them all (removeTemporaryOutputFiles
+// in <tessera/image_output.h>) before it exits without running destructors.
 #pragma once
 
 #include <cstdio>
@@ -46,13 +50,14 @@ class AtomicFile {
 
  private:
   AtomicFile(std::filesystem::path target, std::filesystem::path destination,
-             std::filesystem::path temp, std::FILE* stream);
+             std::filesystem::path temp, std::FILE* stream, int slot);
   void discard();  // closes and removes the temporary file
 
   std::filesystem::path target_;       // as the caller named it, for messages
   std::filesystem::path destination_;  // target_ with a final symlink resolved
   std::filesystem::path temp_;
   std::FILE* stream_ = nullptr;
+  int slot_ = -1;  // in the registry removeTemporaryOutputFiles() walks; -1: none
 };
 
 }  // namespace tessera

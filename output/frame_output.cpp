@@ -16,9 +16,24 @@ std::optional<Aov> parseAov(std::string_view name) {
   return std::nullopt;
 }
 
+std::vector<std::string> frameExrChannels(const std::vector<Aov>& aovs) {
+  std::vector<std::string> names = {"R", "G", "B", "A"};
+  for (Aov aov : aovs) {
+    switch (aov) {
+      case Aov::Depth: names.insert(names.end(), {"Z"}); break;
+      case Aov::Normal: names.insert(names.end(), {"N.X", "N.Y", "N.Z"}); break;
+      case Aov::Position: names.insert(names.end(), {"P.X", "P.Y", "P.Z"}); break;
+      case Aov::Albedo: names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"}); break;
+      case Aov::LightCount: names.insert(names.end(), {"lightcount.Y"}); break;
+    }
+  }
+  return names;
+}
+
 Status writeFrameExr(const std::filesystem::path& path, const RgbaImage& beauty,
                      const GBuffer& gb, const std::vector<Aov>& aovs,
-                     const Plane<float>* light_count) {
+                     const Plane<float>* light_count,
+                     const std::optional<PixelRect>& data_window) {
   std::vector<ImageChannel> channels = {
       {"R", beauty.r.data()}, {"G", beauty.g.data()}, {"B", beauty.b.data()},
       {"A", beauty.a.data()}};
@@ -51,6 +66,7 @@ Status writeFrameExr(const std::filesystem::path& path, const RgbaImage& beauty,
         break;
     }
   }
+  if (data_window) return writeExr(path, beauty.width, beauty.height, channels, *data_window);
   return writeExr(path, beauty.width, beauty.height, channels);
 }
 

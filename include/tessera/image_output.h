@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <tessera/error.h>
+#include <tessera/image.h>
 
 namespace tessera {
 
@@ -26,6 +27,48 @@ struct ImageChannel {
 // order (the EXR format itself sorts them by name in the header).
 Status writeExr(const std::filesystem::path& path, int width, int height,
                 const std::vector<ImageChannel>& channels);
+
+// The same for a part of a frame: each channel still holds the whole
+// width x height frame, only the pixels of `data_window` are stored, and the
+// file's display window is the whole frame (its data window the part). An
+// empty window, or one reaching outside the frame, is a usage error.
+Status writeExr(const std::filesystem::path& path, int width, int height,
+                const std::vector<ImageChannel>& channels, const PixelRect& data_window);
+
+// Reading EXRs back (tessera assemble, --skip-existing): every channel's
+// pixels exactly as stored.
+enum class ExrPixelType { Uint, Half, Float };
+
+struct ExrChannelPixels {
+  std::string name;
+  ExrPixelType type = ExrPixelType::Float;
+  // The data window's pixels, row by row: 4 bytes each (2 for Half), in
+  // host byte order.
+  std::vector<unsigned char> bytes;
+};
+
+struct ExrImage {
+  PixelRect display_window;  // half-open, in the file's pixel coordinates
+  PixelRect data_window;     // the pixels stored
+  std::vector<ExrChannelPixels> channels;  // sorted by name, as EXR lists them
+};
+
+// Reads every pixel of a scanline or tiled single-part EXR. A missing,
+// unreadable, damaged or truncated file, a multi-part or deep file, or one
+// with subsampled channels is an ErrorKind::Scene error (an input file)
+// "<file>: <problem>".
+Expected<ExrImage> readExr(const std::filesystem::path& path);
+
+// Writes `image` with its windows and channel types, ZIP compressed and in
+// increasing y like writeExr: float channels written from a frame's planes by
+// writeExr, or read back and written again, give the same file byte for byte.
+// Channel data that does not match the data window is a usage error.
+Status writeExrImage(const std::filesystem::path& path, const ExrImage& image);
+
+// Async-signal-safe: removes the temporary file of every output file this
+// process is writing (the writers' all-or-nothing files), for a signal
+// handler that must exit at once; a write then in progress fails.
+void removeTemporaryOutputFiles() noexcept;
 
 // Tone-mapping operators for display images (SHADING.md "Output"):
 //   None      clamp to [0, 1]

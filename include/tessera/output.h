@@ -28,9 +28,17 @@ enum class Aov { Depth, Normal, Position, Albedo, LightCount };
 std::optional<Aov> parseAov(std::string_view name);
 
 // light_count is needed (non-empty) when aovs holds Aov::LightCount.
+// With `data_window` (a region of the frame, Frame::region) only its pixels
+// are stored: the EXR's data window is the region, its display window the
+// whole frame.
 Status writeFrameExr(const std::filesystem::path& path, const RgbaImage& beauty,
                      const GBuffer& gbuffer, const std::vector<Aov>& aovs,
-                     const Plane<float>* light_count = nullptr);
+                     const Plane<float>* light_count = nullptr,
+                     const std::optional<PixelRect>& data_window = std::nullopt);
+
+// The channel names writeFrameExr writes for `aovs`, in its order: R, G, B,
+// A, then each AOV's.
+std::vector<std::string> frameExrChannels(const std::vector<Aov>& aovs);
 
 // The light-count heat map every tiled-shading paper shows: black where
 // nothing is drawn, then dark blue (1 light) through green and yellow to red
