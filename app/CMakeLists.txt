@@ -6,7 +6,8 @@ if(NOT EXISTS "${app_root}/app")
   file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}" "${app_root}/app" SYMBOLIC)
 endif()
 
-add_library(tessera_cli_options STATIC cli_options.cpp progress.cpp)
+add_library(tessera_cli_options STATIC cli_options.cpp progress.cpp frames.cpp signals.cpp
+            json_line.cpp assemble.cpp)
 target_include_directories(tessera_cli_options PUBLIC "${app_root}")
 target_link_libraries(tessera_cli_options PUBLIC tessera::tessera PRIVATE tessera_warnings)
 

@@ -1,5 +1,7 @@
 #include "app/cli_options.h"
 
+#include "app/frames.h"
+
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -43,19 +45,75 @@ Expected<float> parseFloat(const std::string& option, const std::string& text) {
   }
 }
 
+Expected<double> parseDouble(const std::string& option, const std::string& text) {
+  try {
+    size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(v)) throw std::invalid_argument(text);
+    return v;
+  } catch (const std::exception&) {
+    return usage(option + " expects a number, got '" + text + "'");
+  }
+}
+
+Expected<Parsed> parseAssemble(const std::vector<std::string>& args) {
+  Parsed parsed;
+  parsed.command = Command::Assemble;
+  AssembleOptions& o = parsed.assemble;
+  bool have_output = false;
+  for (size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h") {
+      parsed.command = Command::AssembleHelp;
+      return parsed;
+    }
+    if (a == "-o" || a == "--output") {
+      if (i + 1 >= args.size()) return usage(a + " expects a value");
+      o.output = args[++i];
+      have_output = true;
+      continue;
+    }
+    if (a.size() > 1 && a[0] == '-')
+      return usage("unknown option '" + a + "'; try 'tessera assemble --help'");
+    o.parts.emplace_back(a);
+  }
+  if (!have_output) return usage("assemble needs an output file: -o FULL.exr");
+  if (o.output.extension() != ".exr")
+    return usage(o.output.string() + ": the output file must end in .exr");
+  if (o.parts.empty()) return usage("assemble needs the part files: PART.exr...");
+  return parsed;
+}
+
 }  // namespace
+
+std::string assembleHelp() {
+  return R"(usage: tessera assemble -o FULL.exr PART.exr...
+
+Joins the EXRs of regions of one frame (tessera render --region) into the
+whole frame. The parts must share the display window, the channels and their
+types, and tile the display window exactly: no gap, no overlap. The result
+is the full render's file, pixel for pixel (data window = display window).
+
+exit codes:
+  0 success, 2 the parts do not tile the frame (the message says where),
+  3 a part is missing, unreadable or truncated, 4 the output cannot be written
+)";
+}
 
 std::string mainHelp() {
   return R"(tessera: a tile-based, multithreaded, deferred CPU rasterizer (Phong lighting)
 
 usage:
   tessera render SCENE.gltf|SCENE.glb -o OUT.exr [options]   render a frame
+  tessera render SCENE.gltf --frames 1-100 -o out/beauty.####.exr   a sequence
   tessera render --help                                      options of render
+  tessera assemble -o FULL.exr PART.exr...                   join --region parts
   tessera --help | --version
 
 exit codes:
-  0 success, 2 usage error, 3 scene error, 4 output error, 5 resource limit
-  (1: an internal error, a bug worth reporting)
+  0 success, 2 usage error, 3 scene error, 4 output error, 5 resource limit,
+  130 stopped by SIGINT, 143 stopped by SIGTERM (1: an internal error, a bug
+  worth reporting)
 )";
 }
 
@@ -124,13 +182,43 @@ scene:
   --allow-path DIR         let buffer and image URIs name files under DIR too
                            (by default only the scene's folder and below)
 
+sequences:
+  --frames SPEC            render these frames: 7, 1-100, 1-100x2 (every 2nd),
+                           1,5,10-20, negative frames too (-5, -10--1); in order
+  --fps F                  frames per second (default 24): frame N is rendered at
+                           time N / F seconds
+  --time SEC               render one frame at this time (instead of --frames;
+                           default: time 0)
+  --animation NAME|INDEX|all
+                           the animations that play (default all, together)
+                           Output patterns: a run of '#' (out/beauty.####.exr) or
+                           %04d / %d is the frame number, zero padded to that many
+                           characters (a longer number is never cut; -5 is -005).
+                           More than one frame needs a pattern in every output
+                           (-o, --png, --stats, --heatmap).
+  --skip-existing          do not render a frame whose outputs exist and whose EXRs
+                           read back complete (a truncated one is rendered again)
+  --continue-on-error      render the remaining frames after a failed one; the exit
+                           code is then the first failure's, and the message names
+                           the failed frames
+  --region X0,Y0,X1,Y1     render only this part of the frame (pixels, half-open,
+                           full-frame coordinates): the EXR's data window is the
+                           region, its display window the whole frame; its pixels
+                           equal a full render's. Join parts with tessera assemble
+  --stats-jsonl FILE|-     one JSON line per frame (frame, time, status, outputs,
+                           the --stats object); "-" for stdout
+  Each frame of a sequence prints one line on stderr (unless --quiet).
+
 limits:
   --memory-budget MB       refuse (exit 5) a scene or frame needing more memory
                            (default: half of the physical memory)
 
 exit codes:
-  0 success, 2 usage error, 3 scene error, 4 output error, 5 resource limit
-  (1: an internal error, a bug worth reporting)
+  0 success, 2 usage error, 3 scene error, 4 output error, 5 resource limit,
+  130 stopped by SIGINT, 143 stopped by SIGTERM (1: an internal error, a bug
+  worth reporting). SIGINT or SIGTERM stops the render at the next stage
+  boundary, removes the temporary files and keeps the frames already written;
+  a second signal exits at once (temporary files still removed).
   Messages are one line on stderr naming the file. Outputs are written to a
   temporary file and renamed into place: a failure leaves no partial file.
 )";
@@ -155,6 +243,7 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
     parsed.command = Command::Version;
     return parsed;
   }
+  if (args[0] == "assemble") return parseAssemble(args);
   if (args[0] != "render") return usage("unknown command '" + args[0] + "'; try 'tessera --help'");
   parsed.command = Command::Render;
   RenderOptions& o = parsed.render;
@@ -175,6 +264,14 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
       s.default_lights = false;
       continue;
     }
+    if (a == "--skip-existing") {
+      o.skip_existing = true;
+      continue;
+    }
+    if (a == "--continue-on-error") {
+      o.continue_on_error = true;
+      continue;
+    }
     if (a.size() > 1 && a[0] == '-') {
       static const std::vector<std::string> kValued = {
           "-o", "--output", "--png", "--width", "--height", "--threads", "--tile",
@@ -182,7 +279,7 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
           "--stats", "--toon-bands", "--outline-width", "--scene", "--allow-path",
           "--memory-budget", "--culling", "--lighting-tile", "--heatmap", "--outline-depth",
           "--outline-normal", "--camera", "--fov", "--look-from", "--look-at", "--tonemap",
-          "--png-bits"};
+          "--png-bits", "--frames", "--fps", "--time", "--stats-jsonl", "--region", "--animation"};
       bool known = false;
       for (const std::string& k : kValued) known = known || k == a;
       if (!known) return usage("unknown option '" + a + "'; try 'tessera render --help'");
@@ -193,6 +290,39 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
         have_output = true;
       } else if (a == "--png") {
         o.png = v;
+      } else if (a == "--frames") {
+        Expected<std::vector<int>> frames = parseFrameSpec(v);
+        if (!frames) return frames.error();
+        o.frames = std::move(*frames);
+      } else if (a == "--fps") {
+        Expected<double> f = parseDouble(a, v);
+        if (!f) return f.error();
+        if (!(*f > 0.0)) return usage("--fps must be positive, got '" + v + "'");
+        o.fps = *f;
+      } else if (a == "--time") {
+        Expected<double> t = parseDouble(a, v);
+        if (!t) return t.error();
+        o.time = *t;
+      } else if (a == "--animation") {
+        Expected<AnimationSelection> which = parseAnimationSelection(v);
+        if (!which) return usage(which.error().message);
+        s.animation = std::move(*which);
+      } else if (a == "--region") {
+        const std::vector<std::string> parts = splitCommas(v);
+        int r[4] = {0, 0, 0, 0};
+        bool good = parts.size() == 4;
+        for (size_t k = 0; good && k < 4; ++k) {
+          Expected<int> n = parseInt(a, parts[k]);
+          good = n.ok() && *n >= 0;
+          if (good) r[k] = *n;
+        }
+        if (!good || r[2] <= r[0] || r[3] <= r[1])
+          return usage("--region expects X0,Y0,X1,Y1 (pixels, 0 <= X0 < X1, 0 <= Y0 < Y1), got '" +
+                       v + "'");
+        s.region = PixelRect{r[0], r[1], r[2], r[3]};
+      } else if (a == "--stats-jsonl") {
+        if (v.empty()) return usage("--stats-jsonl expects a file or -");
+        o.stats_jsonl = v;
       } else if (a == "--stats") {
         o.stats = v;
       } else if (a == "--heatmap") {
@@ -337,6 +467,30 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
   if (o.heatmap) s.light_count = true;
   if (o.png && o.png->extension() != ".png")
     return usage(o.png->string() + ": the --png file must end in .png");
+
+  if (s.region && (o.png || o.heatmap))
+    return usage("--region writes the EXR only (an EXR's data window holds the region); "
+                 "leave out --png and --heatmap, or make them from the assembled frame");
+
+  // Frame patterns: needed by every output when several frames are
+  // rendered, refused without --frames (nothing would name the frame).
+  if (o.time && o.frames) return usage("--time and --frames exclude each other");
+  const bool several = o.frames && o.frames->size() > 1;
+  std::vector<std::pair<const char*, std::filesystem::path>> outputs = {{"-o", o.exr}};
+  if (o.png) outputs.emplace_back("--png", *o.png);
+  if (o.stats) outputs.emplace_back("--stats", *o.stats);
+  if (o.heatmap) outputs.emplace_back("--heatmap", *o.heatmap);
+  for (const auto& [flag, out] : outputs) {
+    if (Status st = checkFramePattern(out); !st) return st.error();
+    const bool pattern = hasFramePattern(out);
+    if (several && !pattern)
+      return usage(std::string(flag) + " " + out.string() + ": " +
+                   std::to_string(o.frames->size()) +
+                   " frames need a frame pattern in the file name (e.g. beauty.####.exr)");
+    if (pattern && !o.frames)
+      return usage(std::string(flag) + " " + out.string() +
+                   ": a frame pattern needs --frames (e.g. --frames 1-24)");
+  }
   return parsed;
 }
 

@@ -1,24 +1,37 @@
-// tessera: the command-line tool. Parses arguments, loads the scene,
-// renders every variant asked for from one raster pass, writes the files.
-// Messages are one line on stderr; the exit code says what failed (2 usage,
-// 3 scene, 4 output, 5 resource limit; 1 only for an internal error).
+// tessera: the command-line tool. Parses arguments, loads the scene once,
+// renders every frame asked for through one Renderer (every variant of a
+// frame from one raster pass), writes the files; `tessera assemble` joins
+// region EXRs. Messages are one line on stderr; the exit code says what
+// failed (2 usage, 3 scene, 4 output, 5 resource limit, 128 + signal when
+// stopped by SIGINT/SIGTERM; 1 only for an internal error).
+#include <unistd.h>
+
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <exception>
+#include <map>
 #include <new>
+#include <set>
 #include <string>
 #include <vector>
 
+#include <tessera/animation.h>
 #include <tessera/gltf.h>
 #include <tessera/output.h>
 #include <tessera/renderer.h>
 #include <tessera/stats.h>
 
+#include "app/assemble.h"
 #include "app/cli_options.h"
+#include "app/frames.h"
+#include "app/json_line.h"
 #include "app/progress.h"
+#include "app/signals.h"
 
 namespace {
 
+namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 double msSince(Clock::time_point t0) {
@@ -40,30 +53,151 @@ int fail(const tessera::Error& e) {
   return static_cast<int>(e.kind);
 }
 
-// Every file the run will write, so a missing or unwritable folder is an
-// output error before the render, not after it.
-std::vector<std::filesystem::path> outputPaths(const tessera::cli::RenderOptions& options) {
+// One frame to render: its number (with --frames) and its time.
+struct Job {
+  std::optional<int> frame;
+  std::optional<double> time;
+};
+
+// The files one frame writes: the EXRs (one per variant), then the rest.
+struct FrameOutputs {
+  std::vector<fs::path> exrs, others;
+  std::vector<fs::path> all() const {
+    std::vector<fs::path> v = exrs;
+    v.insert(v.end(), others.begin(), others.end());
+    return v;
+  }
+};
+
+FrameOutputs frameOutputs(const tessera::cli::RenderOptions& options, const Job& job) {
   using tessera::cli::variantPath;
-  std::vector<std::filesystem::path> paths;
+  auto named = [&](const fs::path& p) {
+    return job.frame ? tessera::cli::framePath(p, *job.frame) : p;
+  };
+  FrameOutputs out;
   const bool several = options.settings.variants.size() > 1;
   for (tessera::ShadingVariant v : options.settings.variants) {
     const std::string_view name = tessera::variantName(v);
-    paths.push_back(several ? variantPath(options.exr, name) : options.exr);
-    if (options.png) paths.push_back(several ? variantPath(*options.png, name) : *options.png);
+    out.exrs.push_back(several ? variantPath(named(options.exr), name) : named(options.exr));
+    if (options.png)
+      out.others.push_back(several ? variantPath(named(*options.png), name) : named(*options.png));
   }
-  if (options.stats) paths.push_back(*options.stats);
-  if (options.heatmap) paths.push_back(*options.heatmap);
-  return paths;
+  if (options.stats) out.others.push_back(named(*options.stats));
+  if (options.heatmap) out.others.push_back(named(*options.heatmap));
+  return out;
 }
+
+// --skip-existing: every output is there and every EXR reads back whole,
+// with the channels (and, where the options fix them, the windows) this run
+// would write. `why` says what is missing when an output exists but is not.
+bool outputsComplete(const tessera::cli::RenderOptions& options, const FrameOutputs& out,
+                     std::string& why) {
+  using namespace tessera;
+  std::error_code ec;
+  const std::vector<std::string> names = frameExrChannels(options.aovs);
+  const std::set<std::string> wanted(names.begin(), names.end());
+  for (const fs::path& p : out.exrs) {
+    if (!fs::exists(p, ec)) return false;
+    Expected<ExrImage> image = readExr(p);
+    if (!image) {
+      why = image.error().message;
+      return false;
+    }
+    std::set<std::string> have;
+    for (const ExrChannelPixels& c : image->channels) have.insert(c.name);
+    if (have != wanted) {
+      why = p.string() + ": other channels than this render writes";
+      return false;
+    }
+    const RenderSettings& s = options.settings;
+    if (s.width && s.height && !(image->display_window == PixelRect{0, 0, *s.width, *s.height})) {
+      why = p.string() + ": another image size";
+      return false;
+    }
+    const PixelRect data = s.region ? *s.region : image->display_window;
+    if (!(image->data_window == data)) {
+      why = p.string() + ": another data window";
+      return false;
+    }
+  }
+  for (const fs::path& p : out.others) {
+    if (!fs::is_regular_file(p, ec) || fs::file_size(p, ec) == 0) return false;
+  }
+  return true;
+}
+
+std::string frameLabel(const Job& job) {
+  return job.frame ? "frame " + std::to_string(*job.frame) : std::string("frame");
+}
+
+class JsonLines {
+ public:
+  explicit JsonLines(std::FILE* f, bool owned) : file_(f), owned_(owned) {}
+  ~JsonLines() {
+    if (owned_ && file_) std::fclose(file_);
+  }
+  JsonLines(const JsonLines&) = delete;
+  JsonLines& operator=(const JsonLines&) = delete;
+  void write(const std::string& line) {
+    if (!file_) return;
+    std::fputs(line.c_str(), file_);
+    std::fputc('\n', file_);
+    std::fflush(file_);
+  }
+
+ private:
+  std::FILE* file_;
+  bool owned_;
+};
 
 int runRender(const tessera::cli::RenderOptions& options) {
   using namespace tessera;
-  const auto t_total = Clock::now();
-  StageTimings timings;
+  using tessera::cli::jsonString;
+  const auto t_start = Clock::now();
 
-  for (const std::filesystem::path& out : outputPaths(options)) {
-    if (Status s = checkOutputPath(out); !s) return fail(s.error());
+  std::vector<Job> jobs;
+  if (options.frames) {
+    for (int f : *options.frames) jobs.push_back({f, double(f) / options.fps});
+  } else {
+    jobs.push_back({std::nullopt, options.time});
   }
+  const bool sequence = options.frames.has_value();
+
+  // Before the scene loads: every file of a single frame, and every folder a
+  // sequence writes to (probed once, through a path not in the way: a folder
+  // where one frame's file should be fails that frame alone, below). A
+  // missing or unwritable folder is an output error now, not after a frame.
+  {
+    std::map<fs::path, fs::path> folders;
+    for (const Job& job : jobs) {
+      for (const fs::path& p : frameOutputs(options, job).all()) {
+        std::error_code ec;
+        const fs::file_status st = fs::status(p, ec);
+        if (jobs.size() > 1 && fs::exists(st) && !fs::is_regular_file(st) &&
+            folders.count(p.parent_path()) == 0)
+          continue;
+        if (jobs.size() == 1) {
+          if (Status s = checkOutputPath(p); !s) return fail(s.error());
+        }
+        folders.emplace(p.parent_path(), p);
+      }
+    }
+    for (const auto& [folder, path] : folders) {
+      if (Status s = checkOutputPath(path); !s) return fail(s.error());
+    }
+  }
+  std::FILE* jsonl_file = nullptr;
+  if (options.stats_jsonl) {
+    if (*options.stats_jsonl == "-") {
+      jsonl_file = stdout;
+    } else {
+      jsonl_file = std::fopen(options.stats_jsonl->c_str(), "a");
+      if (!jsonl_file)
+        return fail(makeError(ErrorKind::Output,
+                              options.stats_jsonl->string() + ": cannot open for appending"));
+    }
+  }
+  JsonLines jsonl(jsonl_file, jsonl_file && jsonl_file != stdout);
 
   auto t0 = Clock::now();
   LoadOptions load_options;
@@ -72,7 +206,7 @@ int runRender(const tessera::cli::RenderOptions& options) {
   load_options.memory_budget = options.settings.memory_budget;
   Expected<LoadedScene> loaded = loadGltf(options.scene, load_options);
   if (!loaded) return fail(loaded.error());
-  timings.load = msSince(t0);
+  const double load_ms = msSince(t0);
   if (!options.quiet) {
     for (const std::string& w : loaded->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   }
@@ -85,51 +219,174 @@ int runRender(const tessera::cli::RenderOptions& options) {
     loaded->scene.camera = *camera;
   }
 
-  Progress progress(!options.quiet);
+  // --animation NAME|INDEX: one the file has (the message lists them).
+  if (Expected<std::vector<uint32_t>> selected =
+          selectAnimations(loaded->scene, options.settings.animation);
+      !selected)
+    return fail(makeError(selected.error().kind,
+                          options.scene.string() + ": " + selected.error().message));
+
+  // Stage progress for one frame, or on a terminal; a log gets one line per
+  // frame of a sequence instead.
+  Progress progress(!options.quiet && (!sequence || isatty(STDERR_FILENO)));
   Renderer renderer(options.settings.threads);
   Frame frame_storage;
   Frame* const frame = &frame_storage;
-  if (Status s = renderer.render(loaded->scene, options.settings, *frame, {&progress, nullptr});
-      !s)
-    return fail(makeError(s.error().kind, options.scene.string() + ": " + s.error().message));
-  if (!options.quiet) {
-    for (const std::string& w : frame->warnings)
-      std::fprintf(stderr, "warning: %s: %s\n", options.scene.string().c_str(), w.c_str());
-  }
+  RenderSettings settings = options.settings;
 
-  // --exposure auto: from the first variant's image, the same for every PNG.
-  DisplaySettings display = options.display;
-  if (options.auto_exposure && !frame->images.empty()) {
-    display.exposure = autoExposure(frame->images.front().image);
-    if (!options.quiet) std::fprintf(stderr, "exposure auto: %+.3f stops\n", display.exposure);
-  }
+  struct Failure {
+    int frame;
+    Error error;
+  };
+  std::vector<Failure> failures;
+  size_t done = 0;
+  bool first_render = true;
 
-  t0 = Clock::now();
-  const bool several = frame->images.size() > 1;
-  for (const VariantImage& vi : frame->images) {
-    const std::string_view name = variantName(vi.variant);
-    const auto exr = several ? cli::variantPath(options.exr, name) : options.exr;
-    if (Status s = writeFrameExr(exr, vi.image, frame->gbuffer, options.aovs, &frame->light_count);
-        !s)
-      return fail(s.error());
-    if (options.png) {
-      const auto png = several ? cli::variantPath(*options.png, name) : *options.png;
-      if (Status s = writeFramePng(png, vi.image, display); !s) return fail(s.error());
+  for (size_t index = 0; index < jobs.size(); ++index) {
+    if (cli::stopSignal() != 0) break;
+    const Job& job = jobs[index];
+    const auto t_frame = Clock::now();
+    const FrameOutputs outputs = frameOutputs(options, job);
+    const std::string counter = "[" + std::to_string(index + 1) + "/" +
+                                std::to_string(jobs.size()) + "]";
+    auto outputsJson = [&] {
+      std::string s = "[";
+      for (const fs::path& p : outputs.all()) {
+        if (s.size() > 1) s += ',';
+        s += jsonString(p);
+      }
+      return s + "]";
+    };
+    auto frameJson = [&](const char* status) {
+      std::string s = "{\"frame\":" + (job.frame ? std::to_string(*job.frame) : "null");
+      s += ",\"time\":" + (job.time ? cli::jsonNumber(*job.time) : "null");
+      s += ",\"status\":\"" + std::string(status) + "\",\"outputs\":" + outputsJson();
+      return s;
+    };
+
+    if (options.skip_existing) {
+      std::string why;
+      if (outputsComplete(options, outputs, why)) {
+        ++done;
+        if (!options.quiet && sequence)
+          std::fprintf(stderr, "%s %s: skipped, %s exists\n", frameLabel(job).c_str(),
+                       counter.c_str(), outputs.exrs.front().c_str());
+        jsonl.write(frameJson("skipped") + "}");
+        continue;
+      }
+      if (!why.empty() && !options.quiet)
+        std::fprintf(stderr, "%s %s: rendering again: %s\n", frameLabel(job).c_str(),
+                     counter.c_str(), why.c_str());
     }
+
+    // A failed frame: stop here, or note it and go on (--continue-on-error).
+    auto frameFailed = [&](Error e) -> bool {
+      if (sequence) e.message += " (" + frameLabel(job) + ")";
+      jsonl.write(frameJson("failed") + ",\"error\":" + jsonString(e.message) +
+                  ",\"exit_code\":" + std::to_string(int(e.kind)) + "}");
+      failures.push_back({job.frame.value_or(0), e});
+      if (options.continue_on_error && sequence) {
+        std::fprintf(stderr, "tessera: %s%s\n", e.message.c_str(), flagHint(e).c_str());
+        return true;
+      }
+      return false;
+    };
+
+    // Every file of the frame can be written (a frame writes all or none
+    // of its files, short of a full disk).
+    Status writable;
+    for (const fs::path& p : outputs.all()) {
+      if (writable) writable = checkOutputPath(p);
+    }
+    if (!writable) {
+      if (frameFailed(writable.error())) continue;
+      return fail(failures.back().error);
+    }
+
+    if (job.time) settings.time = *job.time;
+    StageTimings timings;
+    timings.load = first_render ? load_ms : 0.0;
+    first_render = false;
+    if (Status s = renderer.render(loaded->scene, settings, *frame,
+                                   {&progress, &cli::stopFlag()});
+        !s) {
+      if (s.error().kind == ErrorKind::Cancelled && cli::stopSignal() != 0) break;
+      if (frameFailed(makeError(s.error().kind,
+                                options.scene.string() + ": " + s.error().message)))
+        continue;
+      return fail(failures.back().error);
+    }
+    if (!options.quiet) {
+      for (const std::string& w : frame->warnings)
+        std::fprintf(stderr, "warning: %s: %s\n", options.scene.string().c_str(), w.c_str());
+    }
+
+    // --exposure auto: from the first variant's image, the same for every PNG.
+    DisplaySettings display = options.display;
+    if (options.auto_exposure && !frame->images.empty()) {
+      display.exposure = autoExposure(frame->images.front().image);
+      if (!options.quiet) std::fprintf(stderr, "exposure auto: %+.3f stops\n", display.exposure);
+    }
+
+    t0 = Clock::now();
+    Status written;
+    size_t out_index = 0;
+    for (const VariantImage& vi : frame->images) {
+      const fs::path& exr = outputs.exrs[out_index];
+      written = writeFrameExr(exr, vi.image, frame->gbuffer, options.aovs, &frame->light_count,
+                              settings.region ? std::optional<PixelRect>(frame->region)
+                                              : std::nullopt);
+      if (!written) break;
+      if (options.png) {
+        written = writeFramePng(outputs.others[out_index], vi.image, display);
+        if (!written) break;
+      }
+      ++out_index;
+    }
+    if (written && options.heatmap)
+      written = writeHeatmapPng(outputs.others.back(), frame->gbuffer, frame->light_count);
+    timings.write = msSince(t0);
+    timings.total = msSince(t_frame) + timings.load;
+    std::string stats_json;
+    if (written) {
+      const DisplayStats display_stats{display.exposure, options.auto_exposure,
+                                       std::string(tonemapName(display.tonemap)), display.bits};
+      stats_json = statsJson(frame->stats, timings, options.scene.string(), &display_stats);
+      if (options.stats) {
+        const size_t stats_index = outputs.others.size() - (options.heatmap ? 2 : 1);
+        written = writeStatsJson(outputs.others[stats_index], stats_json);
+      }
+    }
+    if (!written) {
+      if (frameFailed(written.error())) continue;
+      return fail(failures.back().error);
+    }
+    ++done;
+    if (!options.quiet && sequence)
+      std::fprintf(stderr, "%s %s t=%gs: %.1f ms, wrote %s\n", frameLabel(job).c_str(),
+                   counter.c_str(), job.time.value_or(0.0), timings.total,
+                   outputs.exrs.front().c_str());
+    jsonl.write(frameJson("rendered") + ",\"stats\":" + cli::compactJson(stats_json) + "}");
   }
-  if (options.heatmap) {
-    if (Status s = writeHeatmapPng(*options.heatmap, frame->gbuffer, frame->light_count); !s)
-      return fail(s.error());
+
+  if (const int sig = cli::stopSignal(); sig != 0) {
+    std::fprintf(stderr, "tessera: stopped by %s after %zu of %zu frames; temporary files "
+                 "removed\n", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal",
+                 done, jobs.size());
+    return cli::stopExitCode();
   }
-  timings.write = msSince(t0);
-  timings.total = msSince(t_total);
-  if (options.stats) {
-    const DisplayStats display_stats{display.exposure, options.auto_exposure,
-                                     std::string(tonemapName(display.tonemap)), display.bits};
-    const std::string json =
-        statsJson(frame->stats, timings, options.scene.string(), &display_stats);
-    if (Status s = writeStatsJson(*options.stats, json); !s) return fail(s.error());
+  if (!failures.empty()) {
+    std::string list;
+    for (const Failure& f : failures) {
+      if (!list.empty()) list += ", ";
+      list += std::to_string(f.frame);
+    }
+    std::fprintf(stderr, "tessera: %zu of %zu frames failed: %s\n", failures.size(), jobs.size(),
+                 list.c_str());
+    return static_cast<int>(failures.front().error.kind);
   }
+  if (!options.quiet && sequence)
+    std::fprintf(stderr, "%zu frames in %.2f s\n", jobs.size(), msSince(t_start) / 1000.0);
   return 0;
 }
 
@@ -147,10 +404,23 @@ int main(int argc, char** argv) {
     case Command::RenderHelp:
       std::fputs(renderHelp().c_str(), stdout);
       return 0;
+    case Command::AssembleHelp:
+      std::fputs(assembleHelp().c_str(), stdout);
+      return 0;
     case Command::Version:
       std::puts("tessera 0.1.0");
       return 0;
+    case Command::Assemble:
+      installStopSignals(/*immediate=*/true);
+      try {
+        if (tessera::Status s = assembleExrs(parsed->assemble); !s) return fail(s.error());
+        return 0;
+      } catch (const std::bad_alloc&) {
+        return fail(tessera::makeError(tessera::ErrorKind::Resource,
+                                       parsed->assemble.output.string() + ": out of memory"));
+      }
     case Command::Render:
+      installStopSignals();
       // Errors are values; an exception here is out of memory or a bug.
       try {
         return runRender(parsed->render);

@@ -3,10 +3,12 @@ include(GoogleTest)
 add_executable(tessera_tests
   test_animation.cpp
   test_animation_gltf.cpp
+  test_assemble.cpp
   test_bad_input.cpp
   test_cli.cpp
   test_clip.cpp
   test_denormals.cpp
+  test_frames.cpp
   test_default_scene.cpp
   test_gltf_loader.cpp
   test_image_output.cpp
@@ -23,10 +25,12 @@ add_executable(tessera_tests
   test_sample_models.cpp
   test_shade_tile.cpp
   test_shading_variants.cpp
+  test_signals.cpp
   test_textures.cpp
   test_tile_bounds.cpp
   test_toon_kernel.cpp
   test_tonemap.cpp
+  test_reference_determinism.cpp
   test_reference_frames.cpp
   reference/camera_rays.cpp
   reference/compare.cpp
@@ -47,6 +51,11 @@ target_compile_definitions(tessera_tests PRIVATE
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TESSERA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
   $<$<TARGET_EXISTS:tessera_cli>:TESSERA_CLI_PATH="$<TARGET_FILE:tessera_cli>">)
+# The frame-sequence options as parsed (issue 14), where the CLI is built.
+if(TARGET tessera_cli_options)
+  target_sources(tessera_tests PRIVATE test_frames_spec.cpp)
+  target_link_libraries(tessera_tests PRIVATE tessera_cli_options)
+endif()
 # The CLI tests run the tool itself.
 if(TARGET tessera_cli)
   add_dependencies(tessera_tests tessera_cli)
