@@ -9,6 +9,7 @@ target_sources(tessera_gbuffer PRIVATE
   raster_tile_scalar.cpp
   resolve.cpp
   setup.cpp
+  surface_coefficients.cpp
 )
 
 # The tile walk (raster_tile_kernel.inc) compiled per instruction set, flags

@@ -12,6 +12,7 @@
 #include "core/cpu_features.h"
 #include "core/isa.h"
 #include "gbuffer/resolve_kernel.h"
+#include "gbuffer/surface_coefficients.h"
 
 #if defined(__SSE2__)
 #include <immintrin.h>
@@ -214,10 +215,9 @@ inline Vec4 vertexColor(const PrimitiveResolve& pr, const DVec3& bary) {
   return float(bary.x) * pr.color[0] + float(bary.y) * pr.color[1] + float(bary.z) * pr.color[2];
 }
 
-// The per-pixel material of a textured or vertex-coloured primitive:
-// SCENES.md's metallic-roughness mapping redone with the sampled base colour
-// (sRGB decoded, x factor x COLOR_0), metallic (B) and roughness (G), the
-// emissive texture, and the normal map (tangent space, xy x scale).
+// The per-pixel material of a textured or vertex-coloured primitive
+// (gbuffer/surface_coefficients.h's mapping at the pixel's footprint), and
+// the normal map (tangent space, xy x scale).
 // n is the interpolated unit normal on the triangle's front side.
 struct Surface {
   Vec3 ka, kd, ks, ke;
@@ -227,23 +227,14 @@ void texturedSurface(const PrimitiveResolve& pr, const UvFootprint& fp, const DV
                      Surface& out) {
   const Material& m = *pr.material;
   const MaterialTextures& t = *pr.textures;
-  Vec4 base = m.base_color;
-  if (t.base_color.texture) base *= sampleAt(t.base_color, fp);
-  if (pr.colored) base *= vertexColor(pr, bary);
-  float metallic = m.metallic, roughness = m.roughness;
-  if (t.metallic_roughness.texture) {
-    const Vec4 mr = sampleAt(t.metallic_roughness, fp);
-    roughness *= mr.g;
-    metallic *= mr.b;
-  }
-  const PhongCoefficients c = mapMetallicRoughness(Vec3(base), metallic, roughness);
-  const uint8_t fixed = m.phong_fixed;
-  out.ka = (fixed & kPhongAmbient) ? m.ambient : c.ka;
-  out.kd = (fixed & kPhongDiffuse) ? m.diffuse : c.kd;
-  out.ks = (fixed & kPhongSpecular) ? m.specular : c.ks;
-  out.shininess = (fixed & kPhongShininess) ? m.shininess : c.shininess;
-  out.ke = m.emission;
-  if (!(fixed & kPhongEmission) && t.emissive.texture) out.ke *= Vec3(sampleAt(t.emissive, fp));
+  const SurfaceCoefficients c =
+      mappedCoefficients(m, t, pr.colored ? vertexColor(pr, bary) : Vec4(1.0f), pr.colored,
+                         [&](const TextureSlot& slot) { return sampleAt(slot, fp); });
+  out.ka = c.ka;
+  out.kd = c.kd;
+  out.ks = c.ks;
+  out.ke = c.ke;
+  out.shininess = c.shininess;
 
   if (t.normal.texture && pr.has_tangents) {
     const Vec4 texel = sampleAt(t.normal, fp);

@@ -5,6 +5,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "gbuffer/surface_coefficients.h"
 #include "lighting/shade_point.h"
 
 namespace tessera {
@@ -37,16 +38,16 @@ void shadeFlat(const GBuffer& gb, const FrameGeometry& g, const FrameCamera& cam
     const float len = glm::length(n);
     n = len > 0.0f ? n / len : Vec3(0.0f, 0.0f, 1.0f);
     if (s % 2 == 1) n = -n;
-    const Material& m = g.materials[g.material[prim]];
+    const SurfaceCoefficients c = coefficientsAtCentroid(g, prim);
     SurfacePoint sp;
     sp.position = (p1 + p2 + p3) / 3.0f;
     sp.normal = n;
     sp.view = camera.viewDirection(sp.position);
-    sp.ka = m.ambient;
-    sp.kd = m.diffuse;
-    sp.ks = m.specular;
-    sp.ke = m.emission;
-    sp.shininess = m.shininess;
+    sp.ka = c.ka;
+    sp.kd = c.kd;
+    sp.ks = c.ks;
+    sp.ke = c.ke;
+    sp.shininess = c.shininess;
     colour[s] = shadePoint(sp, lights, settings);
   });
 

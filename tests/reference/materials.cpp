@@ -48,8 +48,14 @@ Coefficients texturedCoefficients(const tessera::Scene& scene, const RefTriangle
   return c;
 }
 
-Coefficients untexturedCoefficients(const tessera::Material& m) {
-  return mapped(m, D3(d4(m.base_color)), m.metallic, m.roughness);
+Coefficients pointCoefficients(const tessera::Scene& scene, const RefTriangle& tri, const D3& w,
+                               Unsure& unsure) {
+  SurfaceUv uv;
+  for (int s = 0; s < 2; ++s) {
+    const D2 at = w.x * tri.v[0].uv[s] + w.y * tri.v[1].uv[s] + w.z * tri.v[2].uv[s];
+    uv.set[s] = {at, at, at};  // no derivatives: level 0
+  }
+  return texturedCoefficients(scene, tri, w, uv, unsure);
 }
 
 double baseAlpha(const tessera::Scene& scene, const RefTriangle& tri, const D3& w, const SurfaceUv& uv,

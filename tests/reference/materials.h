@@ -29,8 +29,11 @@ struct SurfaceUv {
 Coefficients texturedCoefficients(const tessera::Scene& scene, const RefTriangle& tri,
                                   const D3& w, const SurfaceUv& uv, Unsure& unsure);
 
-// Gouraud and flat: the factors alone (no textures, no vertex colours).
-Coefficients untexturedCoefficients(const tessera::Material& m);
+// Gouraud and flat: the same mapping where they evaluate the sum (a vertex,
+// w = e_i; the centroid, w = 1/3 each), textures sampled at level 0 (a
+// point has no footprint), vertex colours interpolated with w.
+Coefficients pointCoefficients(const tessera::Scene& scene, const RefTriangle& tri, const D3& w,
+                               Unsure& unsure);
 
 // Base-colour alpha at a sample, for alphaMode MASK.
 double baseAlpha(const tessera::Scene& scene, const RefTriangle& tri, const D3& w,

@@ -7,11 +7,13 @@ namespace reference {
 VertexColours gouraudColours(const tessera::Scene& scene, const RefTriangle& tri,
                              const RefCamera& cam, const LightRig& rig, const LightingOptions& o) {
   const tessera::Material& m = scene.materials[tri.material];
-  const Coefficients k = untexturedCoefficients(m);
   VertexColours c;
   Unsure unsure;
   for (int i = 0; i < 3; ++i) {
     const RefVertex& v = tri.v[i];
+    D3 w(0.0);
+    w[i] = 1.0;
+    const Coefficients k = pointCoefficients(scene, tri, w, unsure);
     c.front[i] = shade(v.p, v.n, cam.viewDir(v.p), k, rig, o, unsure);
     if (m.double_sided) c.back[i] = shade(v.p, -v.n, cam.viewDir(v.p), k, rig, o, unsure);
   }
@@ -21,11 +23,10 @@ VertexColours gouraudColours(const tessera::Scene& scene, const RefTriangle& tri
 
 FlatColour flatColour(const tessera::Scene& scene, const RefTriangle& tri, const RefCamera& cam,
                       const LightRig& rig, const LightingOptions& o) {
-  const tessera::Material& m = scene.materials[tri.material];
-  const Coefficients k = untexturedCoefficients(m);
+  Unsure unsure;
+  const Coefficients k = pointCoefficients(scene, tri, D3(1.0 / 3.0), unsure);
   const D3 centroid = (tri.v[0].p + tri.v[1].p + tri.v[2].p) / 3.0;
   const D3 n = faceNormal(tri);
-  Unsure unsure;
   FlatColour c;
   c.front = shade(centroid, n, cam.viewDir(centroid), k, rig, o, unsure);
   c.back = shade(centroid, -n, cam.viewDir(centroid), k, rig, o, unsure);
