@@ -304,6 +304,7 @@ std::shared_ptr<FrameHolder> render(const py::object& renderer_obj, const SceneR
                   int tile_size, int lighting_tile, const std::string& ambient,
                   double blinn_scale, int toon_bands, int outline_width, double outline_depth,
                   double outline_normal, bool default_lights, const py::object& memory_budget_mb,
+                  const py::object& region,
                   const py::object& fov, const py::object& look_from, const py::object& look_at) {
   PyRenderer& r = renderer_obj.cast<PyRenderer&>();
   if (!std::isfinite(time)) usage("time must be a finite number of seconds");
@@ -367,6 +368,15 @@ std::shared_ptr<FrameHolder> render(const py::object& renderer_obj, const SceneR
   s.shading.toon.normal_threshold = finiteFloat(py::float_(outline_normal), "outline_normal");
   s.default_lights = default_lights;
   s.memory_budget = budgetBytes(memory_budget_mb, "memory_budget_mb");
+  if (!region.is_none()) {
+    std::vector<int> r;
+    try {
+      r = region.cast<std::vector<int>>();
+    } catch (const py::cast_error&) {
+    }
+    if (r.size() != 4) usage("region expects (x0, y0, x1, y1): 4 integers, half-open pixel bounds");
+    s.region = tessera::PixelRect{r[0], r[1], r[2], r[3]};
+  }
   if (!fov.is_none()) s.fov = finiteFloat(fov, "fov");
   if (!look_from.is_none()) s.look_from = toVec3(look_from, "look_from");
   if (!look_at.is_none()) s.look_at = toVec3(look_at, "look_at");
@@ -614,6 +624,13 @@ void bindRender(py::module_& m) {
       "scene's load time, 'write' 0 (nothing was written), 'total' load + render.\n"
       "Parsed on first access, then cached (the same dict each time).");
   frame.def_property_readonly(
+      "region",
+      [](const FrameHolder& f) {
+        const tessera::PixelRect& r = f.frame->region;
+        return py::make_tuple(r.x0, r.y0, r.x1, r.y1);
+      },
+      "(x0, y0, x1, y1): the part rendered (render(region=)), or the whole frame.");
+  frame.def_property_readonly(
       "render_ms", [](const FrameHolder& f) { return f.render_ms; },
       "Wall milliseconds of the C++ Renderer::render call (the GIL was released).");
   frame.def_property_readonly(
@@ -681,7 +698,8 @@ void bindRender(py::module_& m) {
       py::arg("ambient") = "seed", py::arg("blinn_scale") = 4.0, py::arg("toon_bands") = 4,
       py::arg("outline_width") = 1, py::arg("outline_depth") = 0.05,
       py::arg("outline_normal") = 0.5, py::arg("default_lights") = true,
-      py::arg("memory_budget_mb") = py::none(), py::arg("fov") = py::none(),
+      py::arg("memory_budget_mb") = py::none(), py::arg("region") = py::none(),
+      py::arg("fov") = py::none(),
       py::arg("look_from") = py::none(), py::arg("look_at") = py::none(),
       "Renders `scene` and returns a Frame. The GIL is released while it renders.\n"
       "\n"
@@ -704,6 +722,10 @@ void bindRender(py::module_& m) {
       "outline_width, outline_depth, outline_normal, default_lights,\n"
       "memory_budget_mb, and for the default camera fov (radians), look_from,\n"
       "look_at.\n"
+      "region (keyword): (x0, y0, x1, y1), half-open pixel bounds: render only that\n"
+      "    part; its pixels equal a full render's bit for bit, the arrays keep the\n"
+      "    full frame's size (outside it: the G-buffer's empty values, transparent\n"
+      "    black, or whole raster tiles rendered as the full frame is).\n"
       "Raises UsageError, SceneError, ResourceError or CancelledError with the CLI's\n"
       "message (prefixed with the scene's path, as the CLI's is).");
 

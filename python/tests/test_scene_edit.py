@@ -126,3 +126,16 @@ def test_frame_metadata(scene):
     assert np.array_equal(frame.back_face(), (vis != tessera.NO_PRIMITIVE) & ((vis & tessera.BACK_FACE_BIT) != 0))
     assert frame.render_ms > 0
     assert "Frame" in repr(frame) and tessera.Frame.__doc__ and tessera.Renderer.render.__doc__
+
+
+def test_region_renders_the_full_frames_pixels(scene):
+    full = render(scene, aovs=("depth",))
+    part = render(scene, region=(10, 5, 50, 40), aovs=("depth",))
+    assert full.region == (0, 0, 96, 54) and part.region == (10, 5, 50, 40)
+    assert part.beauty.shape == full.beauty.shape
+    assert np.array_equal(part.beauty[5:40, 10:50], full.beauty[5:40, 10:50])
+    assert np.array_equal(part.aov("depth")[5:40, 10:50], full.aov("depth")[5:40, 10:50])
+    with pytest.raises(tessera.UsageError):
+        render(scene, region=(0, 0, 200, 10))  # outside the image
+    with pytest.raises(tessera.UsageError):
+        render(scene, region=(1, 2, 3))
