@@ -2,7 +2,7 @@
 // znear, optional zfar) or orthographic (xmag, ymag, znear, zfar), placed by
 // its node's world matrix. View space is right-handed, looking down -Z.
 //
-// The projection's aspect is always the image's (SCENES.md): yfov (or ymag)
+// The projection's aspect is always the image's (docs/scene-conventions.md): yfov (or ymag)
 // is kept and the horizontal extent follows the image.
 #pragma once
 

@@ -1,5 +1,5 @@
 // The camera of one frame: a glTF camera (or the default framing of
-// SCENES.md) fixed to an image size, with the matrices and primary rays the
+// docs/scene-conventions.md) fixed to an image size, with the matrices and primary rays the
 // stages share.
 //
 // Clip space convention. Tessera keeps glTF's camera (right-handed view
@@ -37,7 +37,7 @@ struct FrameCamera {
 
   // The ray through screen point (sx, sy) in pixels, y down (pixel centres at +0.5).
   Ray primaryRay(double sx, double sy) const;
-  // Unit direction from world point p toward the eye (SHADING.md's v).
+  // Unit direction from world point p toward the eye (docs/shading-model.md's v).
   // Inline: the lighting pass asks once per pixel.
   Vec3 viewDirection(const Vec3& p) const {
     if (camera.projection == ProjectionType::Orthographic) return -forward;
@@ -57,7 +57,7 @@ struct Bounds {
 // World-space bounding box of every instanced vertex.
 Bounds sceneBounds(const Scene& scene);
 
-// SCENES.md's framing when the file has no camera: yfov 45 degrees, looking
+// docs/scene-conventions.md's framing when the file has no camera: yfov 45 degrees, looking
 // down -Z from centre + (0, 0, r / sin(22.5 deg)).
 Camera defaultCamera(const Bounds& bounds);
 

@@ -1,5 +1,5 @@
 // glTF 2.0 loading (.gltf with external or data-URI buffers, and .glb) into
-// a Scene, following shared SCENES.md: meshes and the node hierarchy of the
+// a Scene, following docs/scene-conventions.md: meshes and the node hierarchy of the
 // default scene, cameras, KHR_lights_punctual lights, extras.phong on
 // materials, lights and scenes, and the metallic-roughness fallback.
 //

@@ -1,4 +1,4 @@
-// A light source as SHADING.md defines it: three RGB colours (ambient,
+// A light source as docs/shading-model.md defines it: three RGB colours (ambient,
 // diffuse, specular, the notes' 3x3 light matrix) plus per-type data.
 // The maths on lights (attenuation, spot factor, influence radius) lives in
 // lighting/light_terms.h.

@@ -1,6 +1,6 @@
-// A surface's Phong coefficients (SHADING.md "Inputs at a surface point").
+// A surface's Phong coefficients (docs/shading-model.md "Inputs at a surface point").
 // Materials come from a glTF file's extras.phong or its metallic-roughness
-// mapping (SCENES.md), or are built in code.
+// mapping (docs/scene-conventions.md), or are built in code.
 //
 // ambient .. shininess are the coefficients of the untextured surface. A
 // material with textures (or drawn with vertex colours) also keeps the
@@ -56,7 +56,7 @@ struct Material {
   }
 };
 
-// SCENES.md's mapping from base colour B, metallic m and roughness rho.
+// docs/scene-conventions.md's mapping from base colour B, metallic m and roughness rho.
 struct PhongCoefficients {
   Vec3 ka, kd, ks;
   float shininess;
@@ -71,7 +71,7 @@ inline PhongCoefficients mapMetallicRoughness(Vec3 base, float metallic, float r
   c.kd = base * (1.0f - m);
   c.ks = glm::mix(Vec3(0.04f), base, m);
   // ka = B, not kd: ambient light stands in for the surroundings, which a
-  // metal reflects in its base colour too (SCENES.md "Materials").
+  // metal reflects in its base colour too (docs/scene-conventions.md "Materials").
   c.ka = base;
   // rho = 0 would divide by zero; the clamp's upper end is the limit.
   c.shininess = rho4 > 0.0f ? std::clamp(2.0f / rho4 - 2.0f, 1.0f, 2048.0f) : 2048.0f;

@@ -60,7 +60,7 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<Light> lights;  // ambient lights included; they add to ambient
   Vec3 ambient{0.0f};  // La_scene, the global ambient light
-  std::optional<Camera> camera;  // none: the renderer frames the scene (SCENES.md)
+  std::optional<Camera> camera;  // none: the renderer frames the scene (docs/scene-conventions.md)
   // Every camera node reachable from the scene, in node order (camera is the
   // first of them); selectCamera (core/gltf_loader.h) picks one by glTF
   // camera index or name.
@@ -85,7 +85,7 @@ struct Scene {
   }
 };
 
-// Area-weighted vertex normals (SCENES.md: "Missing normals are computed").
+// Area-weighted vertex normals (docs/scene-conventions.md: "Missing normals are computed").
 void computeVertexNormals(Mesh& mesh);
 
 // Per-vertex tangents from positions, normals and the texcoord set `set`
