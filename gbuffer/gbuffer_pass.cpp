@@ -52,6 +52,7 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
   raster::PassClock walk_clock, resolve_clock;
   // One task per tile (grain 1): tiles are uneven, so let oneTBB balance them.
   tbb::parallel_for(0, grid.tileCount(), [&](int tile) {
+    if (settings.cancel && settings.cancel->load(std::memory_order_relaxed)) return;
     raster::BusyScope busy(&clock);
     const raster::TileRect rect = raster::tileRect(grid, tile);
     if (!settings.only.empty() &&

@@ -3,6 +3,7 @@
 // sets the thread count.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 
 #include <tessera/image.h>
@@ -20,6 +21,9 @@ struct RasterSettings {
   // Tiles that do not meet this rectangle are cleared to the empty values
   // instead of rasterized (a region render); empty: every tile.
   PixelRect only{};
+  // Set (from any thread): the remaining tiles are skipped, leaving the
+  // G-buffer unspecified; the caller reports the cancellation.
+  const std::atomic<bool>* cancel = nullptr;
   bool gouraud = false;  // resolve the vertex-lit colours (FrameGeometry::vertex_colour_*)
   // The tile walk: the widest SIMD kernel by default; every choice writes the
   // same bits. Avx512 also resolves with the SIMD resolve kernel (the others

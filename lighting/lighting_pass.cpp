@@ -198,7 +198,8 @@ LightingStats LightingPass::prepare(const GBuffer& gb, const FrameCamera& camera
 }
 
 LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, RgbaImage& out,
-                                  Plane<float>* light_count) const {
+                                  Plane<float>* light_count,
+                                  const std::atomic<bool>* cancel) const {
   TESSERA_CHECK(gbuffer_ != nullptr);
   const GBuffer& gb = *gbuffer_;
   const FrameCamera& camera = *camera_;
@@ -215,15 +216,16 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
   Stopwatch t0;
   std::atomic<uint64_t> evaluations{0}, covered{0};
   tbb::parallel_for(0, grid.count(), [&](int tile) {
+    if (cancel && cancel->load(std::memory_order_relaxed)) return;
     const int x0 = (tile % grid.tiles_x) * grid.tile, y0 = (tile / grid.tiles_x) * grid.tile;
     const int x1 = std::min(gb.width, x0 + grid.tile), y1 = std::min(gb.height, y0 + grid.tile);
     const uint32_t* ids = lists.begin(tile);
     const size_t count = lists.count(tile);
     if (options.path == LightingPath::Simd) {
       const ScopedFlushDenormals no_denormals;  // core/denormals.h: 2x in the kernel
-      const uint64_t tile_covered = shadeTileSimd(gb, camera, lights, soa, settings, toon, options, x0,
-                                                  y0, x1, y1, ids, count, tileScratch(), out,
-                                                  light_count);
+      const uint64_t tile_covered =
+          shadeTileSimd(gb, camera, lights, soa, settings, toon, options, x0, y0, x1, y1, ids,
+                        count, tileScratch(), out, light_count);
       covered += tile_covered;
       evaluations += tile_covered * count;
       return;
@@ -240,7 +242,8 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
         ++tile_covered;
         if (light_count) (*light_count)[p] = float(count);
         if (toon) {
-          writePixel(out, p, shadePointToon(surfaceAt(gb, camera, p), lights, ids, count, settings));
+          writePixel(out, p,
+                     shadePointToon(surfaceAt(gb, camera, p), lights, ids, count, settings));
         } else {
           writePixel(out, p, shadePoint(surfaceAt(gb, camera, p), lights, ids, count, settings));
         }

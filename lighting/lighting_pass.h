@@ -9,6 +9,8 @@
 // a post pass (lighting/toon_outline.h).
 #pragma once
 
+#include <atomic>
+
 #include <tessera/frame_camera.h>
 #include <tessera/image.h>
 #include <tessera/gbuffer.h>
@@ -54,8 +56,10 @@ class LightingPass {
   // Writes the lit image (A = 1 on covered pixels) and, when light_count is
   // given, the number of lights evaluated at each pixel (0 on background).
   // toon: SHADING.md's quantized diffuse and specular factors.
+  // A set `cancel` skips the remaining tiles (the image is then unspecified).
   LightingStats shade(const ShadingSettings& settings, bool toon, RgbaImage& out,
-                      Plane<float>* light_count = nullptr) const;
+                      Plane<float>* light_count = nullptr,
+                      const std::atomic<bool>* cancel = nullptr) const;
 
  private:
   const GBuffer* gbuffer_ = nullptr;

@@ -168,7 +168,7 @@ struct Renderer::State {
   FrameGeometry geometry;
   GBufferPass gbuffer_pass;
   LightingPass lighting_pass;
-  std::vector<Light> lights;  // the scene's, or the default rig
+  std::vector<Light> rig;  // the default lights, for a scene without any
   Scene posed;  // animation (issue 14): the scene posed at RenderSettings::time, reused
 
   tbb::task_arena& arenaFor(int threads) {
@@ -234,18 +234,22 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
   frame.camera = makeFrameCamera(camera, size->width, size->height);
 
   State& state = *state_;
-  state.lights = scene.lights;
+  // The scene's lights as they are (a million lights are 128 MB: not
+  // copied per frame), or the default rig.
+  const std::vector<Light>* lights = &scene.lights;
   Vec3 ambient = scene.ambient;
-  if (state.lights.empty() && ambient == Vec3(0.0f)) {
+  if (scene.lights.empty() && ambient == Vec3(0.0f)) {
     if (settings.default_lights) {
-      addDefaultLights(state.lights, ambient, frame.camera);
+      state.rig.clear();
+      addDefaultLights(state.rig, ambient, frame.camera);
+      lights = &state.rig;
       frame.warnings.push_back("scene has no lights: using the default light rig");
     } else {
       frame.warnings.push_back("scene has no lights and default lights are off");
     }
   }
   if (scene.instances.empty()) frame.warnings.push_back("scene has no meshes");
-  const LightSet light_set = prepareLights(state.lights, ambient, settings.shading.ambient);
+  const LightSet light_set = prepareLights(*lights, ambient, settings.shading.ambient);
 
   const int threads = settings.threads > 0 ? settings.threads : state.default_threads;
   RenderStats& st = frame.stats;
@@ -253,7 +257,7 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
   st.height = size->height;
   st.threads = threads;
   st.tile_size = settings.tile_size;
-  st.lights = state.lights.size();
+  st.lights = lights->size();
 
   ProgressListener* const progress = control.progress;
   auto cancelled = [&] {
@@ -262,7 +266,8 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
   // The images, one per variant in the order asked for; a reused frame keeps
   // the planes of the variant it had in the same place.
   frame.images.resize(settings.variants.size());
-  for (size_t i = 0; i < settings.variants.size(); ++i) frame.images[i].variant = settings.variants[i];
+  for (size_t i = 0; i < settings.variants.size(); ++i)
+    frame.images[i].variant = settings.variants[i];
   if (!settings.light_count) frame.light_count = Plane<float>{};
 
   Status failure;
@@ -286,7 +291,7 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
     {
       StageScope stage(progress, "gbuffer");
       clock.restart();
-      RasterSettings raster{settings.tile_size, PixelRect{}, gouraud};
+      RasterSettings raster{settings.tile_size, PixelRect{}, control.cancel, gouraud};
       if (settings.region) {
         // Grown by the toon outlines' reach, so the pixels at the region's
         // edge see the same neighbours as in the full frame.
@@ -330,7 +335,8 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
         prepared = true;
       }
       Plane<float>* count = settings.light_count && !counted ? &frame.light_count : nullptr;
-      const LightingStats ls = state.lighting_pass.shade(settings.shading, toon, image, count);
+      const LightingStats ls =
+          state.lighting_pass.shade(settings.shading, toon, image, count, control.cancel);
       if (!counted) {
         st.light_pixel_evaluations = ls.light_pixel_evaluations;
         st.lights_per_pixel = ls.averageLightsPerPixel();
@@ -369,6 +375,8 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
       RgbaImage unused;
       light(false, unused);
     }
+    // A cancellation during the last pass left tiles unshaded.
+    if (cancelled()) failure = cancelledError();
   });
   return failure;
 }

@@ -104,7 +104,9 @@ TEST(Renderer, EveryFrameOfASequenceEqualsAFreshRender) {
          st.height = 128;
        }},
       {"instance moved",
-       [](Scene& sc, RenderSettings&) { sc.instances[0].object_to_world[3] += Vec4(0, 0.2f, 0, 0); }},
+       [](Scene& sc, RenderSettings&) {
+         sc.instances[0].object_to_world[3] += Vec4(0, 0.2f, 0, 0);
+       }},
       {"mesh added",
        [](Scene& sc, RenderSettings&) {
          Mesh tri;
@@ -245,9 +247,20 @@ TEST(Renderer, CancellationStopsAtTheNextStageAndTheRendererStaysUsable) {
     // The G-buffer stage finished; no variant started.
     EXPECT_EQ(at.begun, (std::vector<std::string>{"geometry", "gbuffer"}));
   }
+  {
+    // Set as the only variant's pass begins: its tiles stop, and the frame
+    // is not reported as rendered.
+    RenderSettings one = s;
+    one.variants = {ShadingVariant::Phong};
+    CancelFlag flag{false};
+    CancelAt at("phong", flag);
+    const Status st = renderer.render(scene, one, frame, {&at, &flag});
+    ASSERT_FALSE(st);
+    EXPECT_EQ(st.error().kind, ErrorKind::Cancelled);
+  }
   CancelFlag flag{false};
   ASSERT_TRUE(renderer.render(scene, s, frame, {nullptr, &flag}));
-  expectSameFrame(frame, freshRender(scene, s), "after two cancelled frames");
+  expectSameFrame(frame, freshRender(scene, s), "after three cancelled frames");
 }
 
 TEST(Renderer, ErrorsComeBackAsValuesAndTheRendererStaysUsable) {
@@ -402,7 +415,8 @@ TEST(Renderer, ARegionEqualsTheFullFrameInsideItAndIsEmptyOutside) {
             // Outside: the tiles around the region are rendered as in the full
             // frame (same visibility), those farther away are empty.
             const int far = tile + 2;
-            const bool far_away = !r.intersects(PixelRect{x - far, y - far, x + far + 1, y + far + 1});
+            const bool far_away =
+                !r.intersects(PixelRect{x - far, y - far, x + far + 1, y + far + 1});
             bool empty = !isCovered(a.visibility[p]);
             for (const VariantImage& vi : part.images) empty = empty && vi.image.a[p] == 0.0f;
             outside_nonempty += far_away ? !empty : !(empty || a.visibility[p] == b.visibility[p]);

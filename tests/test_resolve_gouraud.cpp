@@ -60,7 +60,8 @@ TEST(ResolveKernel, WritesTheScalarResolvesBitsWithGouraudColours) {
     const Plane3* planes_a[] = {&a.position, &a.normal, &a.ka, &a.kd, &a.ks, &a.ke, &a.gouraud};
     const Plane3* planes_b[] = {&b.position, &b.normal, &b.ka, &b.kd, &b.ks, &b.ke, &b.gouraud};
     for (size_t k = 0; k < std::size(planes_a); ++k) {
-      EXPECT_TRUE(sameBits(planes_a[k]->x, planes_b[k]->x) && sameBits(planes_a[k]->y, planes_b[k]->y) &&
+      EXPECT_TRUE(sameBits(planes_a[k]->x, planes_b[k]->x) &&
+                  sameBits(planes_a[k]->y, planes_b[k]->y) &&
                   sameBits(planes_a[k]->z, planes_b[k]->z))
           << what << ", plane group " << k;
     }

@@ -6,8 +6,8 @@
 // (relative error ~1e-5), so a factor within that distance of a band edge
 // or of the specular threshold may land on the other side: such a pixel
 // differs by a whole band. Those pixels must be rare (at most 0.1% of the
-// covered ones here, where ~100 lights overlap; 0 or 1 of 17,813 measured); every other pixel matches
-// to the kernel's stated 1e-3 relative tolerance.
+// covered ones here, where ~100 lights overlap; 0 or 1 of 17,813 measured);
+// every other pixel matches to the kernel's stated 1e-3 relative tolerance.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -26,8 +26,8 @@ class ProgressListener {
 
 // A flag the caller sets (from any thread, a signal handler included: it is
 // lock-free) to stop a render. The renderer looks at it between stages and
-// between tiles; a cancelled render returns ErrorKind::Cancelled and leaves
-// the frame's contents unspecified.
+// before each raster and lighting tile; a render it stopped returns
+// ErrorKind::Cancelled and leaves the frame's contents unspecified.
 using CancelFlag = std::atomic<bool>;
 static_assert(CancelFlag::is_always_lock_free);
 
