@@ -30,6 +30,7 @@ add_executable(tessera_tests
   test_tile_bounds.cpp
   test_toon_kernel.cpp
   test_tonemap.cpp
+  test_reference_determinism.cpp
   test_reference_frames.cpp
   reference/camera_rays.cpp
   reference/compare.cpp
