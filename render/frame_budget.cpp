@@ -75,7 +75,8 @@ Status checkFrameBudget(const Scene& scene, const RenderSettings& settings,
   size.variants = settings.variants.size();
   for (ShadingVariant v : settings.variants) size.gouraud = size.gouraud || v == ShadingVariant::Gouraud;
 
-  Camera camera = scene.camera ? *scene.camera : defaultCamera(sceneBounds(scene));
+  const std::optional<Camera>& chosen = settings.camera ? settings.camera : scene.camera;
+  Camera camera = chosen ? *chosen : defaultCamera(sceneBounds(scene));
   Expected<ImageSize> image = resolveImageSize(settings.width, settings.height, &camera);
   if (!image) return {};  // render() reports the bad size itself
   size.width = image->width;

@@ -207,8 +207,9 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
   frame.warnings.clear();
   frame.stats = RenderStats{};
   Camera camera;
-  if (scene.camera && !settings.default_camera) {
-    camera = *scene.camera;
+  const std::optional<Camera>& chosen = settings.camera ? settings.camera : scene.camera;
+  if (chosen && !settings.default_camera) {
+    camera = *chosen;
     if (settings.fov || settings.look_from || settings.look_at)
       frame.warnings.push_back(
           "the field of view and look-from/look-at apply to the default camera; the scene's "

@@ -155,6 +155,26 @@ TEST(Renderer, EveryFrameOfASequenceEqualsAFreshRender) {
   }
 }
 
+// A camera in the settings draws what the same camera in the scene draws.
+TEST(Renderer, TheSettingsCameraOverridesTheScenes) {
+  Scene scene = loadRoom();
+  ASSERT_TRUE(scene.camera.has_value());
+  Camera other = *scene.camera;
+  other.camera_to_world[3] += Vec4(0.4f, -0.2f, 0.3f, 0.0f);
+  other.yfov *= 0.8f;
+  RenderSettings s;
+  s.width = 96;
+  s.height = 64;
+  s.camera = other;
+  const Frame overridden = freshRender(scene, s);
+  s.camera.reset();
+  const Frame original = freshRender(scene, s);
+  scene.camera = other;
+  const Frame moved = freshRender(scene, s);
+  expectSameFrame(overridden, moved, "settings camera vs scene camera");
+  EXPECT_FALSE(samePlane(overridden.gbuffer.depth, original.gbuffer.depth));
+}
+
 TEST(Renderer, LightListsAreBuiltOnceForEveryLitVariant) {
   const Scene scene = loadRoom();
   RenderSettings s;

@@ -63,9 +63,12 @@ struct RenderSettings {
   // stage, the bins, the lights); 0: half of this process's memory. A larger
   // frame is refused with ErrorKind::Resource before anything is allocated.
   uint64_t memory_budget = 0;
+  // This frame's camera instead of the scene's (the scene is not changed, so
+  // several renderers may draw one scene from different cameras at once).
+  std::optional<Camera> camera;
   // The default framing (docs/scene-conventions.md) and its overrides. They
-  // apply when the scene has no camera, or always with default_camera;
-  // otherwise they are ignored with a warning.
+  // apply when neither the settings nor the scene have a camera, or always
+  // with default_camera; otherwise they are ignored with a warning.
   bool default_camera = false;    // frame the scene even when it has a camera
   std::optional<float> fov;       // yfov in radians, in (0, pi); the distance follows it
   std::optional<Vec3> look_from;  // eye (default: the framing's)
