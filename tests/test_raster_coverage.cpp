@@ -677,14 +677,18 @@ TEST(RasterCoverage, DepthAndPositionMatchRayPlaneIntersection) {
       const size_t i = frame.gbuffer.index(x, y);
       ASSERT_TRUE(isCovered(frame.gbuffer.visibility[i])) << x << "," << y;
       ++checked;
-      // view depth = -z = t, since d.z = -1.
-      EXPECT_NEAR(frame.gbuffer.view_depth[i], t, 1e-4 * t) << x << "," << y;
+      // view depth = -z = t, since d.z = -1. The README promises positions and
+      // view depth within 1e-6 of the view distance; 2e-6 allows for the
+      // float corners of the quad (rounded to 6e-8 of their coordinates). (Was 1e-4.)
+      EXPECT_NEAR(frame.gbuffer.view_depth[i], t, 2e-6 * t) << x << "," << y;
       const Vec3 pos = frame.gbuffer.position.get(i);
       const double scale = glm::length(p);
-      EXPECT_NEAR(pos.x, p.x, 1e-4 * scale) << x << "," << y;
-      EXPECT_NEAR(pos.y, p.y, 1e-4 * scale) << x << "," << y;
-      EXPECT_NEAR(pos.z, p.z, 1e-4 * scale) << x << "," << y;
-      // Reversed-Z, infinite far: depth = znear / view depth.
+      EXPECT_NEAR(pos.x, p.x, 2e-6 * scale) << x << "," << y;
+      EXPECT_NEAR(pos.y, p.y, 2e-6 * scale) << x << "," << y;
+      EXPECT_NEAR(pos.z, p.z, 2e-6 * scale) << x << "," << y;
+      // Reversed-Z, infinite far: depth = znear / view depth. The raster's
+      // depth comes from the plane through the vertices snapped to 1/256 px,
+      // not from the ray: 1e-4 of itself stays.
       EXPECT_NEAR(frame.gbuffer.depth[i], kZnear / t, 1e-4 * kZnear / t) << x << "," << y;
       const Vec3 nrm = frame.gbuffer.normal.get(i);
       EXPECT_NEAR(nrm.x, unit_n.x, 1e-5);

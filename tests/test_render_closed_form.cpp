@@ -201,9 +201,11 @@ TEST(RenderClosedForm, GBufferMatchesRayPlaneIntersection) {
     const glm::dvec3 p = hitPlane(px[0], px[1], centre, normal);
     const size_t i = gb.index(px[0], px[1]);
     ASSERT_TRUE(isCovered(gb.visibility[i]));
-    EXPECT_NEAR(gb.view_depth[i], -p.z, 1e-4 * -p.z);  // camera looks down -Z
+    // Within 2e-6 of the view distance: the README's 1e-6 plus the float
+    // corners of the plane's quad. (Was 1e-4.)
+    EXPECT_NEAR(gb.view_depth[i], -p.z, 2e-6 * -p.z);  // camera looks down -Z
     const Vec3 got = gb.position.get(i);
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(got[a], p[a], 1e-4 * glm::length(p));
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(got[a], p[a], 2e-6 * glm::length(p));
     const Vec3 n = gb.normal.get(i);
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(n[a], normal[a], 1e-6);
     EXPECT_EQ(gb.kd.get(i), testMaterial().diffuse);
