@@ -191,11 +191,6 @@ sequences:
                            default: time 0)
   --animation NAME|INDEX|all
                            the animations that play (default all, together)
-                           Output patterns: a run of '#' (out/beauty.####.exr) or
-                           %04d / %d is the frame number, zero padded to that many
-                           characters (a longer number is never cut; -5 is -005).
-                           More than one frame needs a pattern in every output
-                           (-o, --png, --stats, --heatmap).
   --skip-existing          do not render a frame whose outputs exist and whose EXRs
                            read back complete (a truncated one is rendered again)
   --continue-on-error      render the remaining frames after a failed one; the exit
@@ -207,7 +202,11 @@ sequences:
                            equal a full render's. Join parts with tessera assemble
   --stats-jsonl FILE|-     one JSON line per frame (frame, time, status, outputs,
                            the --stats object); "-" for stdout
-  Each frame of a sequence prints one line on stderr (unless --quiet).
+  Output patterns: a run of '#' (out/beauty.####.exr) or %04d / %d is the
+  frame number, zero padded to that many characters (a longer number is never
+  cut; -5 is -005). More than one frame needs a pattern in every output (-o,
+  --png, --stats, --heatmap). Each frame of a sequence prints one line on
+  stderr (unless --quiet).
 
 limits:
   --memory-budget MB       refuse (exit 5) a scene or frame needing more memory

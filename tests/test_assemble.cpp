@@ -143,6 +143,36 @@ TEST_F(Assemble, RegionPartsJoinIntoTheFullRenderBitForBit) {
   EXPECT_FALSE(anyTemporary());
 }
 
+TEST_F(Assemble, OiiotoolPasteOfThePartsGivesTheSamePixels) {
+  if (std::system("command -v oiiotool >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "no oiiotool (Debian: openimageio-tools)";
+  const int w = 97, h = 55;
+  const std::string common = "render " + animatedRoom() + " --quiet --width 97 --height 55" +
+                             " --aov z,normal --frames 5";
+  ASSERT_EQ(run(common + " -o " + path("full.exr")).code, 0);
+  const std::vector<PixelRect> tiles = {
+      {0, 0, 41, 23}, {41, 0, w, 23}, {0, 23, 41, h}, {41, 23, w, h}};
+  // A transparent background of the frame's channels, and each part pasted
+  // at its own data window (oiiotool: the foreground below the background).
+  std::string cmd = "oiiotool";
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    const std::string part = path("p" + std::to_string(i) + ".exr");
+    CliRun r = run(common + " --region " + regionArg(tiles[i]) + " -o " + part);
+    ASSERT_EQ(r.code, 0) << r.err;
+    cmd += " " + part;
+    if (i == 0) {
+      cmd += " --pattern constant:color=0,0,0,0,0,0,0,0 97x55 8"
+             " --chnames R,G,B,A,Z,N.X,N.Y,N.Z -d float";
+    } else {
+      cmd += " --swap";
+    }
+    cmd += " --paste +0+0";
+  }
+  cmd += " -o " + path("oiio.exr") + " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_TRUE(sameExrPixels(path("oiio.exr"), path("full.exr")));
+}
+
 TEST_F(Assemble, RefusesGapsOverlapsOtherChannelsOtherFramesAndBrokenParts) {
   const std::string common = "render " + std::string(kRoom) + " --quiet --width 40 --height 24";
   auto part = [&](const std::string& name, const std::string& region, const std::string& extra) {
