@@ -8,6 +8,7 @@
 
 #include "core/stopwatch.h"
 #include "render/frame_budget.h"
+#include "scene/pose.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
 #include "lighting/flat_pass.h"
@@ -207,7 +208,12 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
   frame.warnings.clear();
   frame.stats = RenderStats{};
   Camera camera;
-  const std::optional<Camera>& chosen = settings.camera ? settings.camera : scene.camera;
+  // Animation (issue 14): a settings.camera that is one of the scene's follows its node.
+  std::optional<Camera> posed_camera;
+  if (settings.camera && drawn != &unposed)
+    posed_camera = posedCamera(unposed, scene, *settings.camera);
+  const std::optional<Camera>& chosen =
+      posed_camera ? posed_camera : settings.camera ? settings.camera : scene.camera;
   if (chosen && !settings.default_camera) {
     camera = *chosen;
     if (settings.fov || settings.look_from || settings.look_at)

@@ -3,6 +3,8 @@
 // instances, cameras and lights placed by their nodes, morphed and skinned
 // vertices. Everything is sequential and in a fixed order, so a pose
 // depends only on the scene, the time and the selection.
+#include "scene/pose.h"
+
 #include <tessera/animation.h>
 
 #include <algorithm>
@@ -191,6 +193,12 @@ bool sampleAnimation(const AnimationSampler& sampler, double time, bool rotation
   return false;
 }
 
+Camera posedCamera(const Scene& scene, const Scene& posed, const Camera& camera) {
+  for (size_t k = 0; k < scene.cameras.size() && k < posed.cameras.size(); ++k)
+    if (sameCamera(camera, scene.cameras[k])) return posed.cameras[k];
+  return camera;
+}
+
 Status poseScene(const Scene& scene, double time_seconds, const AnimationSelection& which,
                  Scene& out) {
   if (&out == &scene) return makeError(ErrorKind::Usage, "poseScene: out must not be the scene");
@@ -302,12 +310,7 @@ Status poseScene(const Scene& scene, double time_seconds, const AnimationSelecti
       if (length > 0.0 && std::isfinite(length)) light.direction = Vec3(axis / length);
     }
   }
-  if (scene.camera)
-    for (size_t k = 0; k < scene.cameras.size(); ++k)
-      if (sameCamera(*scene.camera, scene.cameras[k])) {
-        out.camera = out.cameras[k];
-        break;
-      }
+  if (scene.camera) out.camera = posedCamera(scene, out, *scene.camera);
 
   // Meshes: morphed and skinned instances get posed vertices, in place when
   // the instance is the mesh's only user, else in a mesh of their own.

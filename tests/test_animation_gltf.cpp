@@ -518,6 +518,18 @@ TEST(AnimationRender, FrameNAloneEqualsFrameNInASequence) {
     ASSERT_TRUE(renderer.render(loaded->scene, settings, frame));
   }
   EXPECT_TRUE(sameImage(*alone, frame));
+  // A camera passed in the settings that is one of the scene's follows its
+  // node like the scene's own: the same image as the scene's camera.
+  RenderSettings with_camera = settings;
+  with_camera.camera = loaded->scene.cameras[0];
+  Scene no_camera = loaded->scene;
+  no_camera.camera.reset();
+  ASSERT_TRUE(renderer.render(no_camera, with_camera, frame));
+  EXPECT_TRUE(sameImage(*alone, frame));
+  // A camera of its own stays put: another image.
+  with_camera.camera->camera_to_world[3] = Vec4(0.0f, 0.0f, 5.0f, 1.0f);
+  ASSERT_TRUE(renderer.render(no_camera, with_camera, frame));
+  EXPECT_FALSE(sameImage(*alone, frame));
   // An unknown animation is a usage error from the render.
   settings.animation = AnimationSelection::byName("nope");
   const Status s = renderer.render(loaded->scene, settings, frame);
