@@ -14,7 +14,10 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <tessera/gltf.h>
+#include <tessera/renderer.h>
 #include "scene/path_policy.h"
 #include "render/frame_budget.h"
 #include <tessera/gbuffer.h>
@@ -1067,7 +1070,41 @@ TEST_F(GltfSampleModels, DuckLoadsWithItsCamera) {
   EXPECT_EQ(loaded.scene.camera->projection, ProjectionType::Perspective);
 }
 
-TEST_F(GltfSampleModels, SuzanneLoads) { load("Suzanne/Suzanne.gltf"); }
+// Suzanne's counts and extent, read from its JSON independently of the
+// loader: every primitive's triangles (index count / 3) and its POSITION
+// accessor's min and max, which the loaded mesh must reproduce.
+TEST_F(GltfSampleModels, SuzanneHasTheFilesTrianglesExtentAndTextures) {
+  std::ifstream in(assets_ / "Suzanne/Suzanne.gltf");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  size_t triangles = 0;
+  Vec3 lo(kInfinity), hi(-kInfinity);
+  for (const auto& mesh : j["meshes"]) {
+    for (const auto& primitive : mesh["primitives"]) {
+      triangles += j["accessors"][primitive["indices"].get<size_t>()]["count"].get<size_t>() / 3;
+      const auto& position = j["accessors"][primitive["attributes"]["POSITION"].get<size_t>()];
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], position["min"][k].get<float>());
+        hi[k] = std::max(hi[k], position["max"][k].get<float>());
+      }
+    }
+  }
+  const LoadedScene loaded = load("Suzanne/Suzanne.gltf");
+  const Scene& scene = loaded.scene;
+  EXPECT_EQ(scene.triangleCount(), triangles);
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  Vec3 got_lo(kInfinity), got_hi(-kInfinity);
+  for (const Vec3& p : scene.meshes[0].positions) {
+    got_lo = glm::min(got_lo, p);
+    got_hi = glm::max(got_hi, p);
+  }
+  expectVec3Near(got_lo, lo, 1e-6f);
+  expectVec3Near(got_hi, hi, 1e-6f);
+  // Its material samples a base colour and a metallic-roughness texture.
+  ASSERT_EQ(scene.materials.size(), 1u);
+  EXPECT_TRUE(scene.materials[0].base_color_texture.valid());
+  EXPECT_TRUE(scene.materials[0].metallic_roughness_texture.valid());
+  EXPECT_EQ(scene.meshes[0].texcoords.size(), scene.meshes[0].positions.size());
+}
 
 TEST_F(GltfSampleModels, CamerasLoadsItsFirstCamera) {
   // Nodes 1 (perspective) and 2 (orthographic) both carry cameras.
@@ -1190,12 +1227,52 @@ TEST_F(GltfLimits, VersionOtherThanTwoIsRefused) {
   expectRefused(loadGltf(write("v1.gltf", json)), "v1.gltf", "asset.version");
 }
 
-TEST(ResourceBudget, FrameFootprintCountsGBufferBytesPerPixel) {
+// The estimate bounds what a real frame allocates, counted from the frame's
+// own planes (every G-buffer plane, the Gouraud colours, each variant's four
+// image planes), and is not wildly above it; the check refuses exactly past
+// the estimate and names the file.
+TEST(ResourceBudget, FrameFootprintBoundsTheFramesPlanes) {
+  Scene scene;
+  scene.materials.push_back(phongMaterial(Vec3(0.5f), Vec3(0.5f), 8.0f));
+  Mesh tri;
+  tri.positions = {{-1, -1, -3}, {1, -1, -3}, {0, 1, -3}};
+  tri.normals.assign(3, Vec3(0, 0, 1));
+  tri.indices = {0, 1, 2};
+  scene.meshes.push_back(tri);
+  scene.instances.push_back({0, Mat4(1.0f)});
+  RenderSettings settings;
+  settings.width = 120;
+  settings.height = 70;
+  settings.variants = {ShadingVariant::Phong, ShadingVariant::Gouraud, ShadingVariant::Toon};
+  Expected<Frame> frame = render(scene, settings);
+  ASSERT_TRUE(frame.ok()) << frame.error().message;
+  const GBuffer& gb = frame->gbuffer;
+  uint64_t bytes = 0;
+  auto add = [&](const auto& plane) { bytes += plane.size() * sizeof(plane[0]); };
+  for (const Plane3* p3 : {&gb.position, &gb.normal, &gb.ka, &gb.kd, &gb.ks, &gb.ke, &gb.gouraud}) {
+    add(p3->x);
+    add(p3->y);
+    add(p3->z);
+  }
+  add(gb.depth);
+  add(gb.visibility);
+  add(gb.view_depth);
+  add(gb.shininess);
+  for (const VariantImage& vi : frame->images) {
+    add(vi.image.r);
+    add(vi.image.g);
+    add(vi.image.b);
+    add(vi.image.a);
+  }
+  ASSERT_GT(bytes, 0u);
   FrameSize size;
-  size.width = 100;
-  size.height = 10;
+  size.width = 120;
+  size.height = 70;
+  size.variants = 3;
+  size.gouraud = true;
   const FrameFootprint f = estimateFrame(size);
-  EXPECT_GE(f.pixels, 1000u * GBuffer::kBytesPerPixel);
+  EXPECT_GE(f.pixels, bytes);
+  EXPECT_LE(f.pixels, bytes + bytes / 2) << "the estimate should stay near the real planes";
   EXPECT_TRUE(checkFrameBudget(size, f.total(), "x").ok());
   const Status over = checkFrameBudget(size, f.total() - 1, "scene.gltf");
   ASSERT_FALSE(over.ok());

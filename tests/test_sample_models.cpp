@@ -17,6 +17,8 @@
 #include <tessera/output.h>
 #include <tessera/renderer.h>
 
+#include "reference/compare.h"
+
 namespace tessera {
 namespace {
 
@@ -164,6 +166,35 @@ TEST_P(SampleModels, DefaultDisplayImageIsNeitherClippedNorDark) {
               GetParam().path, covered, 100.0 * clipped, mean);
   EXPECT_LE(clipped, 0.01) << GetParam().path;
   EXPECT_GE(mean, 0.02) << GetParam().path;
+}
+
+// The real files against the reference renderer (tests/reference/): every
+// G-buffer plane and the Phong image at 160x90 from each model's default
+// view, with the whole-frame comparison's stated tolerances. The reference
+// has no normal maps, so both render the models with their normal textures
+// taken off; everything else (accessors, hierarchy, cameras, lights,
+// textures and samplers, the material mapping) is the file's.
+TEST_P(SampleModels, FrameMatchesTheReferenceRenderer) {
+  Expected<LoadedScene> loaded = loadGltf(path_);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+  Scene scene = std::move(loaded->scene);
+  for (Material& m : scene.materials) m.normal_texture = TextureRef{};
+  for (Mesh& mesh : scene.meshes) mesh.tangents.clear();
+  reference::RefSettings settings;
+  settings.width = 160;
+  settings.height = 90;
+  reference::Tolerances tolerances;
+  // A model seen whole covers a few percent of the frame and more: compare
+  // what it covers (the default 25% is for the generated scenes).
+  tolerances.min_compared = 0.01;
+  // 2048-texel textures minified ~40x: the mip level comes from float UV
+  // derivatives (relative error ~1e-5 against the reference's double ones),
+  // which moves the trilinear blend between levels and so the sampled base
+  // colour, metallic and roughness by up to ~5e-5 relative; shininess,
+  // 2 / rho^4 - 2, amplifies roughness's error 4x. Measured worst: 4.6x the
+  // generated scenes' 2e-5, so 2e-4 here.
+  tolerances.coefficient = 2e-4;
+  reference::renderAndCompare(scene, settings, tolerances, GetParam().path);
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedAssets, SampleModels, ::testing::ValuesIn(kModels),
