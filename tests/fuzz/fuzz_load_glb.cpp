@@ -7,7 +7,7 @@
 #include <cstring>
 #include <vector>
 
-#include "tests/fuzz/fuzz_common.h"
+#include "fuzz_common.h"
 
 namespace {
 
