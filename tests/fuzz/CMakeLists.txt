@@ -11,8 +11,7 @@ target_link_libraries(tessera_fuzz_tinygltf PRIVATE TinyGLTF::TinyGLTF nlohmann_
 
 foreach(target fuzz_load_gltf fuzz_load_glb fuzz_render)
   add_executable(${target} ${target}.cpp)
-  # fuzz_common.h reaches into the frame budget (render/): the layer targets' include roots.
-  target_link_libraries(${target} PRIVATE tessera::tessera tessera_render tessera_warnings)
+  target_link_libraries(${target} PRIVATE tessera::tessera tessera_warnings)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()

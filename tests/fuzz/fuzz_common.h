@@ -10,7 +10,6 @@
 
 #include <tessera/gltf.h>
 #include <tessera/renderer.h>
-#include "render/frame_budget.h"
 
 namespace tessera::fuzz {
 
@@ -51,7 +50,7 @@ inline void renderSmall(const Scene& scene) {
   settings.threads = 1;
   settings.tile_size = 8;
   settings.variants = {ShadingVariant::Phong, ShadingVariant::Flat};
-  if (!checkFrameBudget(scene, settings, uint64_t{256} << 20, "fuzz")) return;
+  settings.memory_budget = uint64_t{256} << 20;  // the renderer refuses more, before allocating
   Expected<Frame> frame = render(scene, settings);
   (void)frame;
 }
