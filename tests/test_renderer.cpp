@@ -23,7 +23,9 @@ const char* kRoom = TESSERA_SOURCE_DIR "/assets/default/room.gltf";
 
 template <class T>
 bool samePlane(const Plane<T>& a, const Plane<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+  // memcmp may not be handed the null data of empty planes.
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 bool samePlane3(const Plane3& a, const Plane3& b) {

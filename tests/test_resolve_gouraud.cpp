@@ -16,7 +16,8 @@ namespace {
 
 template <class T>
 bool sameBits(const Plane<T>& a, const Plane<T>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 TEST(ResolveKernel, WritesTheScalarResolvesBitsWithGouraudColours) {

@@ -30,7 +30,8 @@ try_compile_source(upward "#include \"gbuffer/gbuffer_pass.h\"\n" rc log)
 if(rc EQUAL 0)
   message(FATAL_ERROR "a file on core's include path compiled an include of gbuffer/")
 endif()
-if(NOT log MATCHES "gbuffer/gbuffer_pass.h: No such file")
+# GCC: "gbuffer/gbuffer_pass.h: No such file"; clang: "'gbuffer/gbuffer_pass.h' file not found".
+if(NOT log MATCHES "gbuffer/gbuffer_pass.h(: No such file|' file not found)")
   message(FATAL_ERROR "the upward include failed for another reason:\n${log}")
 endif()
 
