@@ -14,61 +14,22 @@
 #include <tessera/gltf.h>
 
 #include "reference/exr_planes.h"
+#include "test_frames_util.h"
 #include "reference/reference_renderer.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-#ifndef TESSERA_CLI_PATH
-#define TESSERA_CLI_PATH ""
-#endif
+using tessera::frames_test::CliRun;
+using tessera::frames_test::kRoom;
+using tessera::frames_test::slurp;
 
-const char* kRoom = TESSERA_SOURCE_DIR "/assets/default/room.gltf";
-
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-class Cli : public ::testing::Test {
+// The frame tests' scratch folder and CLI runner (tests/test_frames_util.h).
+class Cli : public tessera::frames_test::CliFolder {
  protected:
-  void SetUp() override {
-    if (std::string(TESSERA_CLI_PATH).empty()) GTEST_SKIP() << "the CLI is not built";
-    std::random_device rd;
-    dir_ = fs::temp_directory_path() / ("tessera-cli-" + std::to_string(rd()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!dir_.empty()) fs::remove_all(dir_);
-  }
-
-  CliRun run(const std::string& args) {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + TESSERA_CLI_PATH + "' " + args + " >'" +
-                            out.string() + "' 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
-
-  static std::string slurp(const fs::path& p) {
-    std::ifstream in(p);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-  }
-
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
-  // Files in the test folder (the run's own stdout/stderr captures removed).
-  size_t fileCount() const {
-    return size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
-  }
-
-  fs::path dir_;
+  // Files in the test folder (the run's own stdout/stderr captures left out).
+  size_t fileCount() const { return files().size(); }
 };
 
 bool isOneLine(const std::string& s) {
