@@ -96,6 +96,9 @@ struct RenderStats {
   double vertex_ms = 0, bin_ms = 0, raster_ms = 0;
   double gbuffer_ms = 0, lighting_ms = 0, post_ms = 0;
   double culling_ms = 0;  // tile bounds + light lists, part of lighting_ms
+  // Allocating and first-touching this frame's large buffers (G-buffer
+  // planes, geometry, bins, light lists, images); 0 when all were reused.
+  double alloc_ms = 0;
   int light_list_builds = 0;  // times the light lists were built (once per frame at most)
   uint64_t light_pixel_evaluations = 0;
   double lights_per_pixel = 0;  // average over covered pixels

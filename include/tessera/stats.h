@@ -10,7 +10,10 @@
 namespace tessera {
 
 struct StageTimings {  // milliseconds of the stages outside render()
-  double load = 0, write = 0, total = 0;
+  double load = 0;
+  double write = 0;                      // every output file: write_exr + write_png + the rest
+  double write_exr = 0, write_png = 0;   // parts of write
+  double total = 0;
 };
 
 // How the display images were made (the CLI's --exposure, --tonemap,
