@@ -18,3 +18,6 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
 endif()
 target_link_libraries(tessera_bench_kernels PRIVATE tessera::tessera tessera_lighting
                       benchmark::benchmark TBB::tbb tessera_warnings)
+
+# The llvmpipe yardstick (built when EGL and OpenGL are found).
+add_subdirectory(llvmpipe)

@@ -1,0 +1,168 @@
+#include "deferred_passes.h"
+
+#include <limits>
+#include <utility>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "gl_program.h"
+#include "shaders.h"
+
+namespace tessera::llvmpipe {
+
+DeferredPasses& DeferredPasses::operator=(DeferredPasses&& o) noexcept {
+  std::swap(gbuffer_program_, o.gbuffer_program_);
+  std::swap(lighting_program_, o.lighting_program_);
+  std::swap(empty_vertex_array_, o.empty_vertex_array_);
+  std::swap(light_buffer_, o.light_buffer_);
+  std::swap(g_, o.g_);
+  std::swap(l_, o.l_);
+  std::swap(light_count_, o.light_count_);
+  std::swap(ambient_, o.ambient_);
+  std::swap(readback_, o.readback_);
+  return *this;
+}
+
+DeferredPasses::~DeferredPasses() {
+  if (gbuffer_program_) glDeleteProgram(gbuffer_program_);
+  if (lighting_program_) glDeleteProgram(lighting_program_);
+  if (empty_vertex_array_) glDeleteVertexArrays(1, &empty_vertex_array_);
+  if (light_buffer_) glDeleteBuffers(1, &light_buffer_);
+}
+
+Expected<DeferredPasses> DeferredPasses::create() {
+  DeferredPasses p;
+  Expected<GLuint> g = linkProgram(kGBufferVertexShader, kGBufferFragmentShader, "G-buffer");
+  if (!g) return g.error();
+  p.gbuffer_program_ = *g;
+  Expected<GLuint> l = linkProgram(kFullScreenVertexShader, kLightingFragmentShader, "lighting");
+  if (!l) return l.error();
+  p.lighting_program_ = *l;
+
+  const GLuint gp = p.gbuffer_program_, lp = p.lighting_program_;
+  p.g_.object_to_world = glGetUniformLocation(gp, "u_object_to_world");
+  p.g_.normal_to_world = glGetUniformLocation(gp, "u_normal_to_world");
+  p.g_.world_to_clip = glGetUniformLocation(gp, "u_world_to_clip");
+  p.g_.eye = glGetUniformLocation(gp, "u_eye");
+  p.g_.forward = glGetUniformLocation(gp, "u_forward");
+  p.g_.ka = glGetUniformLocation(gp, "u_ka");
+  p.g_.kd = glGetUniformLocation(gp, "u_kd");
+  p.g_.ks = glGetUniformLocation(gp, "u_ks");
+  p.g_.ke = glGetUniformLocation(gp, "u_ke");
+  p.g_.shininess = glGetUniformLocation(gp, "u_shininess");
+  p.g_.primitive_base = glGetUniformLocation(gp, "u_primitive_base");
+  p.l_.ambient = glGetUniformLocation(lp, "u_ambient");
+  p.l_.eye = glGetUniformLocation(lp, "u_eye");
+  p.l_.forward = glGetUniformLocation(lp, "u_forward");
+  p.l_.orthographic = glGetUniformLocation(lp, "u_orthographic");
+  p.l_.light_count = glGetUniformLocation(lp, "u_light_count");
+  glCreateVertexArrays(1, &p.empty_vertex_array_);
+  glCreateBuffers(1, &p.light_buffer_);
+  // Tessera's clip space: reversed Z in [0, 1] (<tessera/frame_camera.h>).
+  glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+  if (Status s = glStatus("creating the programs"); !s) return s.error();
+  return p;
+}
+
+Status DeferredPasses::uploadLights(const GpuLightSet& lights) {
+  static_assert(sizeof(GpuLight) == 96, "shaders.h's Light is six vec4");
+  light_count_ = int(lights.lights.size());
+  ambient_ = lights.ambient;
+  // A zero-sized buffer store is an error: one light's worth stands in.
+  const size_t bytes = lights.lights.size() * sizeof(GpuLight);
+  static const GpuLight kNone{};
+  glNamedBufferData(light_buffer_, GLsizeiptr(bytes ? bytes : sizeof(GpuLight)),
+                    bytes ? static_cast<const void*>(lights.lights.data()) : &kNone, GL_STATIC_DRAW);
+  return glStatus("uploading the lights");
+}
+
+void DeferredPasses::gbufferPass(const GpuScene& scene, const FrameCamera& camera,
+                                 const FrameTargets& targets) {
+  const GLuint fbo = targets.gbufferFramebuffer();
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glViewport(0, 0, targets.width(), targets.height());
+  glDisable(GL_BLEND);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_GREATER);
+  glDepthMask(GL_TRUE);
+  // Tessera's empty values: view depth +inf, visibility kNoPrimitive.
+  const float inf = std::numeric_limits<float>::infinity();
+  const float position_empty[4] = {0.0f, 0.0f, 0.0f, inf};
+  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  const GLuint no_primitive[4] = {0xFFFFFFFFu, 0, 0, 0};
+  glClearNamedFramebufferfv(fbo, GL_COLOR, 0, position_empty);
+  for (int i = 1; i < 5; ++i) glClearNamedFramebufferfv(fbo, GL_COLOR, i, zero);
+  glClearNamedFramebufferuiv(fbo, GL_COLOR, 5, no_primitive);
+  const float far_depth = 0.0f;
+  glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &far_depth);
+
+  glUseProgram(gbuffer_program_);
+  glUniformMatrix4fv(g_.world_to_clip, 1, GL_FALSE, glm::value_ptr(camera.world_to_clip));
+  glUniform3fv(g_.eye, 1, glm::value_ptr(camera.eye));
+  glUniform3fv(g_.forward, 1, glm::value_ptr(camera.forward));
+  for (const GpuDraw& d : scene.draws()) {
+    const GpuMesh& mesh = scene.meshes()[d.mesh];
+    if (mesh.index_count == 0) continue;
+    if (d.double_sided) {
+      glDisable(GL_CULL_FACE);
+    } else {
+      glEnable(GL_CULL_FACE);
+      glCullFace(GL_BACK);
+    }
+    // A mirroring transform reverses the winding; the front side stays the
+    // one that was counter-clockwise in object space (docs/shading-model.md 4).
+    glFrontFace(d.mirrored ? GL_CW : GL_CCW);
+    glUniformMatrix4fv(g_.object_to_world, 1, GL_FALSE, glm::value_ptr(d.object_to_world));
+    glUniformMatrix3fv(g_.normal_to_world, 1, GL_FALSE, glm::value_ptr(d.normal_to_world));
+    glUniform3fv(g_.ka, 1, glm::value_ptr(d.ka));
+    glUniform3fv(g_.kd, 1, glm::value_ptr(d.kd));
+    glUniform3fv(g_.ks, 1, glm::value_ptr(d.ks));
+    glUniform3fv(g_.ke, 1, glm::value_ptr(d.ke));
+    glUniform1f(g_.shininess, d.shininess);
+    glUniform1ui(g_.primitive_base, d.primitive_base);
+    glBindVertexArray(mesh.vertex_array);
+    glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
+  }
+}
+
+void DeferredPasses::lightingPass(const FrameCamera& camera, const FrameTargets& targets) {
+  glBindFramebuffer(GL_FRAMEBUFFER, targets.beautyFramebuffer());
+  glViewport(0, 0, targets.width(), targets.height());
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glUseProgram(lighting_program_);
+  for (int i = 0; i < kGBufferColourTargets; ++i) glBindTextureUnit(GLuint(i), targets.colourTexture(i));
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, light_buffer_);
+  glUniform3fv(l_.ambient, 1, glm::value_ptr(ambient_));
+  glUniform3fv(l_.eye, 1, glm::value_ptr(camera.eye));
+  glUniform3fv(l_.forward, 1, glm::value_ptr(camera.forward));
+  glUniform1i(l_.orthographic, camera.camera.projection == ProjectionType::Orthographic);
+  glUniform1i(l_.light_count, light_count_);
+  glBindVertexArray(empty_vertex_array_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+}
+
+Status DeferredPasses::readBeauty(const FrameTargets& targets, RgbaImage& image) {
+  const int w = targets.width(), h = targets.height();
+  readback_.resize(size_t(w) * size_t(h) * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glNamedFramebufferReadBuffer(targets.beautyFramebuffer(), GL_COLOR_ATTACHMENT0);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, targets.beautyFramebuffer());
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, readback_.data());
+  if (Status s = glStatus("reading the beauty back"); !s) return s;
+  image.resizeUninitialized(w, h);
+  for (int y = 0; y < h; ++y) {
+    const float* src = &readback_[size_t(h - 1 - y) * size_t(w) * 4];
+    const size_t row = size_t(y) * size_t(w);
+    float *r = &image.r[row], *g = &image.g[row], *b = &image.b[row], *a = &image.a[row];
+    for (int x = 0; x < w; ++x) {
+      r[x] = src[4 * x];
+      g[x] = src[4 * x + 1];
+      b[x] = src[4 * x + 2];
+      a[x] = src[4 * x + 3];
+    }
+  }
+  return {};
+}
+
+}  // namespace tessera::llvmpipe

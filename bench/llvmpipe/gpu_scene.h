@@ -1,0 +1,60 @@
+// The scene on the GPU: one vertex array per mesh (position and normal
+// interleaved, 24 bytes a vertex, plus 32-bit indices), drawn once per
+// instance with its matrices and its material's Phong coefficients as
+// uniforms. The coefficients are the untextured material's, as Tessera's
+// resolve computes them (the extras.phong fields, else the
+// metallic-roughness mapping); textures, vertex colours and animation are
+// not drawn, and a scene that has them is warned about.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <GL/glcorearb.h>
+
+#include <tessera/error.h>
+#include <tessera/scene.h>
+
+namespace tessera::llvmpipe {
+
+struct GpuMesh {
+  GLuint vertex_array = 0, vertex_buffer = 0, index_buffer = 0;
+  GLsizei index_count = 0;
+};
+
+struct GpuDraw {
+  uint32_t mesh = 0;
+  Mat4 object_to_world{1.0f};
+  Mat3 normal_to_world{1.0f};
+  bool mirrored = false;      // negative determinant: the winding is reversed
+  bool double_sided = false;  // false: back faces culled
+  Vec3 ka{0.0f}, kd{0.0f}, ks{0.0f}, ke{0.0f};
+  float shininess = 1.0f;
+  uint32_t primitive_base = 0;  // the instance's first triangle in the frame
+};
+
+class GpuScene {
+ public:
+  // Uploads every mesh; warnings (one line each) for what is not drawn as
+  // Tessera draws it.
+  static Expected<GpuScene> upload(const Scene& scene, std::vector<std::string>& warnings);
+  GpuScene() = default;
+  ~GpuScene();
+  GpuScene(GpuScene&& o) noexcept { *this = std::move(o); }
+  GpuScene& operator=(GpuScene&& o) noexcept;
+  GpuScene(const GpuScene&) = delete;
+  GpuScene& operator=(const GpuScene&) = delete;
+
+  const std::vector<GpuMesh>& meshes() const { return meshes_; }
+  const std::vector<GpuDraw>& draws() const { return draws_; }
+  uint64_t triangles() const { return triangles_; }
+  uint64_t bytes() const { return bytes_; }  // vertex and index data uploaded
+
+ private:
+  std::vector<GpuMesh> meshes_;
+  std::vector<GpuDraw> draws_;
+  uint64_t triangles_ = 0, bytes_ = 0;
+};
+
+}  // namespace tessera::llvmpipe
