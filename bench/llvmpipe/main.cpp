@@ -68,7 +68,7 @@ Spread spread(std::vector<double> v) {
 }
 
 struct Timings {
-  double load = 0, context = 0, compile = 0, upload = 0;
+  double load = 0, context = 0, compile = 0, upload = 0, targets = 0;
   double first_gbuffer = 0, first_lighting = 0;
   Spread warm_gbuffer, warm_lighting;
   double readback = 0, write_exr = 0, write_png = 0, total = 0;
@@ -149,13 +149,14 @@ std::string statsJson(const Options& o, const Timings& t, const FrameCamera& cam
       "{\n  \"renderer\": \"%s\",\n  \"width\": %d,\n  \"height\": %d,\n  \"threads\": %d,\n"
       "  \"triangles\": %llu,\n  \"lights\": %zu,\n  \"warm_frames\": %d,\n"
       "  \"timings_ms\": {\n    \"load\": %.3f,\n    \"context\": %.3f,\n    \"compile\": %.3f,\n"
-      "    \"upload\": %.3f,\n    \"first_gbuffer\": %.3f,\n    \"first_lighting\": %.3f,\n"
+      "    \"upload\": %.3f,\n    \"targets\": %.3f,\n"
+      "    \"first_gbuffer\": %.3f,\n    \"first_lighting\": %.3f,\n"
       "    \"warm_gbuffer\": %.3f,\n    \"warm_gbuffer_min\": %.3f,\n    \"warm_gbuffer_max\": %.3f,\n"
       "    \"warm_lighting\": %.3f,\n    \"readback\": %.3f,\n    \"write_exr\": %.3f,\n"
       "    \"write_png\": %.3f,\n    \"total\": %.3f\n  }\n}\n",
       renderer.c_str(), camera.width, camera.height, o.threads,
       static_cast<unsigned long long>(triangles), lights, o.frames, t.load, t.context, t.compile,
-      t.upload, t.first_gbuffer, t.first_lighting, t.warm_gbuffer.median, t.warm_gbuffer.min,
+      t.upload, t.targets, t.first_gbuffer, t.first_lighting, t.warm_gbuffer.median, t.warm_gbuffer.min,
       t.warm_gbuffer.max, t.warm_lighting.median, t.readback, t.write_exr, t.write_png, t.total);
   return buf;
 }
@@ -198,10 +199,14 @@ int run(const Options& o) {
   const GpuLightSet lights = packLights(scene, frame_camera);
   if (lights.default_rig) warnings.push_back("scene has no lights: using the default light rig");
   if (Status s = passes->uploadLights(lights); !s) return fail(s.error());
+  glFinish();
+  t.upload = msSince(t0);
+
+  t0 = Clock::now();
   Expected<FrameTargets> targets = FrameTargets::create(size->width, size->height);
   if (!targets) return fail(targets.error());
   glFinish();
-  t.upload = msSince(t0);
+  t.targets = msSince(t0);
 
   t0 = Clock::now();
   passes->gbufferPass(*gpu, frame_camera, *targets);
@@ -253,8 +258,8 @@ int run(const Options& o) {
     std::printf("%s, %s, %d threads: %dx%d, %llu triangles, %zu lights\n", (*gl)->renderer().c_str(),
                 (*gl)->version().c_str(), o.threads, size->width, size->height,
                 static_cast<unsigned long long>(gpu->triangles()), lights.lights.size());
-    std::printf("  load %.1f ms, context %.1f ms, compile %.1f ms, upload %.1f ms\n", t.load,
-                t.context, t.compile, t.upload);
+    std::printf("  load %.1f ms, context %.1f ms, compile %.1f ms, upload %.1f ms, targets %.1f ms\n",
+                t.load, t.context, t.compile, t.upload, t.targets);
     std::printf("  first frame: G-buffer %.1f ms, lighting %.1f ms\n", t.first_gbuffer,
                 t.first_lighting);
     if (o.frames > 0)
