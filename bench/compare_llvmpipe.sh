@@ -108,6 +108,7 @@ print(row("llvmpipe user+sys s", [y[1] for y in rb], "s"))
 print(row("Tessera peak MiB", [x[2] for x in ra], "MiB"))
 print(row("llvmpipe peak MiB", [y[2] for y in rb], "MiB"))
 print(row("**llvmpipe / Tessera wall**", ratio, "x"))
+print(row("llvmpipe / Tessera user+sys", [y[1] / x[1] for x, y in zip(ra, rb)], "x"))
 print()
 print("Target: Tessera >= 6x faster and <= 0.3 s: %s (%.2fx, %.3f s)" % (
     "met" if med(ratio) >= 6 and med([x[0] for x in ra]) <= 0.3 else "NOT met", med(ratio),

@@ -40,8 +40,7 @@ Expected<DeferredPasses> DeferredPasses::create() {
   p.lighting_program_ = *l;
 
   const GLuint gp = p.gbuffer_program_, lp = p.lighting_program_;
-  p.g_.object_to_world = glGetUniformLocation(gp, "u_object_to_world");
-  p.g_.normal_to_world = glGetUniformLocation(gp, "u_normal_to_world");
+  p.g_.instance_base = glGetUniformLocation(gp, "u_instance_base");
   p.g_.world_to_clip = glGetUniformLocation(gp, "u_world_to_clip");
   p.g_.eye = glGetUniformLocation(gp, "u_eye");
   p.g_.forward = glGetUniformLocation(gp, "u_forward");
@@ -50,7 +49,6 @@ Expected<DeferredPasses> DeferredPasses::create() {
   p.g_.ks = glGetUniformLocation(gp, "u_ks");
   p.g_.ke = glGetUniformLocation(gp, "u_ke");
   p.g_.shininess = glGetUniformLocation(gp, "u_shininess");
-  p.g_.primitive_base = glGetUniformLocation(gp, "u_primitive_base");
   p.l_.ambient = glGetUniformLocation(lp, "u_ambient");
   p.l_.eye = glGetUniformLocation(lp, "u_eye");
   p.l_.forward = glGetUniformLocation(lp, "u_forward");
@@ -100,10 +98,11 @@ void DeferredPasses::gbufferPass(const GpuScene& scene, const FrameCamera& camer
   glUniformMatrix4fv(g_.world_to_clip, 1, GL_FALSE, glm::value_ptr(camera.world_to_clip));
   glUniform3fv(g_.eye, 1, glm::value_ptr(camera.eye));
   glUniform3fv(g_.forward, 1, glm::value_ptr(camera.forward));
-  for (const GpuDraw& d : scene.draws()) {
-    const GpuMesh& mesh = scene.meshes()[d.mesh];
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, scene.instanceBuffer());
+  for (const GpuBatch& b : scene.batches()) {
+    const GpuMesh& mesh = scene.meshes()[b.mesh];
     if (mesh.index_count == 0) continue;
-    if (d.double_sided) {
+    if (b.double_sided) {
       glDisable(GL_CULL_FACE);
     } else {
       glEnable(GL_CULL_FACE);
@@ -111,17 +110,16 @@ void DeferredPasses::gbufferPass(const GpuScene& scene, const FrameCamera& camer
     }
     // A mirroring transform reverses the winding; the front side stays the
     // one that was counter-clockwise in object space (docs/shading-model.md 4).
-    glFrontFace(d.mirrored ? GL_CW : GL_CCW);
-    glUniformMatrix4fv(g_.object_to_world, 1, GL_FALSE, glm::value_ptr(d.object_to_world));
-    glUniformMatrix3fv(g_.normal_to_world, 1, GL_FALSE, glm::value_ptr(d.normal_to_world));
-    glUniform3fv(g_.ka, 1, glm::value_ptr(d.ka));
-    glUniform3fv(g_.kd, 1, glm::value_ptr(d.kd));
-    glUniform3fv(g_.ks, 1, glm::value_ptr(d.ks));
-    glUniform3fv(g_.ke, 1, glm::value_ptr(d.ke));
-    glUniform1f(g_.shininess, d.shininess);
-    glUniform1ui(g_.primitive_base, d.primitive_base);
+    glFrontFace(b.mirrored ? GL_CW : GL_CCW);
+    glUniform1i(g_.instance_base, GLint(b.first_instance));
+    glUniform3fv(g_.ka, 1, glm::value_ptr(b.ka));
+    glUniform3fv(g_.kd, 1, glm::value_ptr(b.kd));
+    glUniform3fv(g_.ks, 1, glm::value_ptr(b.ks));
+    glUniform3fv(g_.ke, 1, glm::value_ptr(b.ke));
+    glUniform1f(g_.shininess, b.shininess);
     glBindVertexArray(mesh.vertex_array);
-    glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
+    glDrawElementsInstanced(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr,
+                            GLsizei(b.instance_count));
   }
 }
 

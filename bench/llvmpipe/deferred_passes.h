@@ -30,7 +30,7 @@ class DeferredPasses {
 
   // The lights into a shader storage buffer.
   Status uploadLights(const GpuLightSet& lights);
-  // Clears the G-buffer and draws every instance: reversed Z as Tessera's
+  // Clears the G-buffer and draws every batch: reversed Z as Tessera's
   // (glClipControl zero-to-one, depth test GREATER, cleared to 0).
   void gbufferPass(const GpuScene& scene, const FrameCamera& camera, const FrameTargets& targets);
   void lightingPass(const FrameCamera& camera, const FrameTargets& targets);
@@ -40,8 +40,8 @@ class DeferredPasses {
 
  private:
   struct GBufferUniforms {
-    GLint object_to_world = -1, normal_to_world = -1, world_to_clip = -1, eye = -1, forward = -1;
-    GLint ka = -1, kd = -1, ks = -1, ke = -1, shininess = -1, primitive_base = -1;
+    GLint instance_base = -1, world_to_clip = -1, eye = -1, forward = -1;
+    GLint ka = -1, kd = -1, ks = -1, ke = -1, shininess = -1;
   };
   struct LightingUniforms {
     GLint ambient = -1, eye = -1, forward = -1, orthographic = -1, light_count = -1;

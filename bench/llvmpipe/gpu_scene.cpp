@@ -1,5 +1,6 @@
 #include "gpu_scene.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "gl_program.h"
@@ -29,13 +30,15 @@ Coefficients untexturedCoefficients(const Material& m) {
 
 GpuScene& GpuScene::operator=(GpuScene&& o) noexcept {
   std::swap(meshes_, o.meshes_);
-  std::swap(draws_, o.draws_);
+  std::swap(batches_, o.batches_);
+  std::swap(instance_buffer_, o.instance_buffer_);
   std::swap(triangles_, o.triangles_);
   std::swap(bytes_, o.bytes_);
   return *this;
 }
 
 GpuScene::~GpuScene() {
+  if (instance_buffer_) glDeleteBuffers(1, &instance_buffer_);
   for (GpuMesh& m : meshes_) {
     glDeleteVertexArrays(1, &m.vertex_array);
     glDeleteBuffers(1, &m.vertex_buffer);
@@ -85,6 +88,16 @@ Expected<GpuScene> GpuScene::upload(const Scene& scene, std::vector<std::string>
   }
   if (Status s = glStatus("uploading the meshes"); !s) return s.error();
 
+  // Batches in order of first appearance; instances keep the scene's order
+  // within a batch (the primitive ids follow the scene's instance order).
+  struct Key {
+    uint32_t mesh;
+    bool mirrored;
+    bool operator==(const Key&) const = default;
+  };
+  std::vector<Key> keys;
+  std::vector<std::vector<GpuInstance>> batch_instances;
+  uint64_t triangles = 0;
   for (const MeshInstance& inst : scene.instances) {
     if (inst.mesh >= scene.meshes.size())
       return makeError(ErrorKind::Scene, "an instance names mesh " + std::to_string(inst.mesh) +
@@ -92,20 +105,44 @@ Expected<GpuScene> GpuScene::upload(const Scene& scene, std::vector<std::string>
     const Mesh& mesh = scene.meshes[inst.mesh];
     if (mesh.material >= scene.materials.size())
       return makeError(ErrorKind::Scene, "mesh '" + mesh.name + "' names a missing material");
-    const Material& material = scene.materials[mesh.material];
-    const Coefficients c = untexturedCoefficients(material);
-    GpuDraw d;
-    d.mesh = inst.mesh;
-    d.object_to_world = inst.object_to_world;
     const Mat3 linear(inst.object_to_world);
-    d.normal_to_world = glm::transpose(glm::inverse(linear));
-    d.mirrored = glm::determinant(linear) < 0.0f;
-    d.double_sided = material.double_sided;
-    d.ka = c.ka, d.kd = c.kd, d.ks = c.ks, d.ke = c.ke, d.shininess = c.shininess;
-    d.primitive_base = uint32_t(gpu.triangles_);
-    gpu.triangles_ += mesh.triangleCount();
-    gpu.draws_.push_back(d);
+    const Key key{inst.mesh, glm::determinant(linear) < 0.0f};
+    size_t b = size_t(std::find(keys.begin(), keys.end(), key) - keys.begin());
+    if (b == keys.size()) {
+      keys.push_back(key);
+      batch_instances.emplace_back();
+    }
+    GpuInstance g;
+    g.object_to_world = inst.object_to_world;
+    g.normal_to_world = Mat4(glm::transpose(glm::inverse(linear)));
+    g.primitive_base[0] = uint32_t(triangles);
+    triangles += mesh.triangleCount();
+    batch_instances[b].push_back(g);
   }
+  gpu.triangles_ = triangles;
+  std::vector<GpuInstance> instances;
+  for (size_t b = 0; b < keys.size(); ++b) {
+    const Material& material = scene.materials[scene.meshes[keys[b].mesh].material];
+    const Coefficients c = untexturedCoefficients(material);
+    GpuBatch batch;
+    batch.mesh = keys[b].mesh;
+    batch.mirrored = keys[b].mirrored;
+    batch.first_instance = uint32_t(instances.size());
+    batch.instance_count = uint32_t(batch_instances[b].size());
+    batch.double_sided = material.double_sided;
+    batch.ka = c.ka, batch.kd = c.kd, batch.ks = c.ks, batch.ke = c.ke, batch.shininess = c.shininess;
+    instances.insert(instances.end(), batch_instances[b].begin(), batch_instances[b].end());
+    gpu.batches_.push_back(batch);
+  }
+  static_assert(sizeof(GpuInstance) == 144, "shaders.h's Instance is two mat4 and a uvec4");
+  glCreateBuffers(1, &gpu.instance_buffer_);
+  const size_t bytes = instances.size() * sizeof(GpuInstance);
+  // A zero-sized store is an error: one instance's worth stands in.
+  static const GpuInstance kNone{};
+  glNamedBufferStorage(gpu.instance_buffer_, GLsizeiptr(bytes ? bytes : sizeof(GpuInstance)),
+                       bytes ? static_cast<const void*>(instances.data()) : &kNone, 0);
+  gpu.bytes_ += bytes;
+  if (Status s = glStatus("uploading the instances"); !s) return s.error();
   if (textured) warnings.push_back("textures are not sampled: their materials' constants are drawn");
   if (coloured) warnings.push_back("vertex colours are not drawn");
   if (alpha) warnings.push_back("alpha mask and blend are drawn opaque");

@@ -1,7 +1,9 @@
 // The scene on the GPU: one vertex array per mesh (position and normal
-// interleaved, 24 bytes a vertex, plus 32-bit indices), drawn once per
-// instance with its matrices and its material's Phong coefficients as
-// uniforms. The coefficients are the untextured material's, as Tessera's
+// interleaved, 24 bytes a vertex, plus 32-bit indices) and every
+// instance's matrices in a shader storage buffer (GpuInstance, 144 bytes),
+// drawn as one instanced draw per batch: the instances of one mesh that
+// share a material and a handedness, with the material's Phong
+// coefficients as uniforms. The coefficients are the untextured material's, as Tessera's
 // resolve computes them (the extras.phong fields, else the
 // metallic-roughness mapping); textures, vertex colours and animation are
 // not drawn, and a scene that has them is warned about.
@@ -23,15 +25,21 @@ struct GpuMesh {
   GLsizei index_count = 0;
 };
 
-struct GpuDraw {
-  uint32_t mesh = 0;
+// One instance, as the G-buffer vertex shader reads it (shaders.h).
+struct GpuInstance {
   Mat4 object_to_world{1.0f};
-  Mat3 normal_to_world{1.0f};
+  Mat4 normal_to_world{1.0f};  // inverse transpose of the upper 3x3
+  uint32_t primitive_base[4] = {0, 0, 0, 0};  // [0]: the instance's first triangle
+};
+
+// Instances first_instance .. first_instance + instance_count - 1 of one mesh.
+struct GpuBatch {
+  uint32_t mesh = 0;
+  uint32_t first_instance = 0, instance_count = 0;
   bool mirrored = false;      // negative determinant: the winding is reversed
   bool double_sided = false;  // false: back faces culled
   Vec3 ka{0.0f}, kd{0.0f}, ks{0.0f}, ke{0.0f};
   float shininess = 1.0f;
-  uint32_t primitive_base = 0;  // the instance's first triangle in the frame
 };
 
 class GpuScene {
@@ -47,13 +55,15 @@ class GpuScene {
   GpuScene& operator=(const GpuScene&) = delete;
 
   const std::vector<GpuMesh>& meshes() const { return meshes_; }
-  const std::vector<GpuDraw>& draws() const { return draws_; }
+  const std::vector<GpuBatch>& batches() const { return batches_; }
+  GLuint instanceBuffer() const { return instance_buffer_; }
   uint64_t triangles() const { return triangles_; }
   uint64_t bytes() const { return bytes_; }  // vertex and index data uploaded
 
  private:
   std::vector<GpuMesh> meshes_;
-  std::vector<GpuDraw> draws_;
+  std::vector<GpuBatch> batches_;
+  GLuint instance_buffer_ = 0;
   uint64_t triangles_ = 0, bytes_ = 0;
 };
 

@@ -1,7 +1,8 @@
 // The two passes of the deferred frame in GLSL 4.50, the same maths as
 // Tessera's (docs/shading-model.md):
 //
-//   G-buffer pass   every instance drawn once into six targets, 88 bytes per
+//   G-buffer pass   every instance drawn once (one instanced draw per mesh
+//                   and material) into six targets, 88 bytes per
 //                   pixel as Tessera's GBuffer: depth (reversed Z, float),
 //                   position + view depth, normal + shininess, ka + ke.r,
 //                   kd + ke.g, ks + ke.b (RGBA32F), visibility (R32UI)
@@ -16,15 +17,24 @@ inline constexpr const char* kGBufferVertexShader = R"glsl(
 #version 450 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
-uniform mat4 u_object_to_world;
-uniform mat3 u_normal_to_world;  // inverse transpose of the upper 3x3
-uniform mat4 u_world_to_clip;    // reversed Z (<tessera/frame_camera.h>)
+// One instance, as gpu_scene.h's GpuInstance (144 bytes).
+struct Instance {
+  mat4 object_to_world;
+  mat4 normal_to_world;   // inverse transpose of the upper 3x3, in a mat4
+  uvec4 primitive_base;   // x: the instance's first triangle in the frame
+};
+layout(std430, binding = 1) readonly buffer Instances { Instance instances[]; };
+uniform int u_instance_base;  // the batch's first instance
+uniform mat4 u_world_to_clip;  // reversed Z (<tessera/frame_camera.h>)
 out vec3 v_world;
 out vec3 v_normal;
+flat out uint v_primitive_base;
 void main() {
-  vec4 world = u_object_to_world * vec4(a_position, 1.0);
+  Instance inst = instances[u_instance_base + gl_InstanceID];
+  vec4 world = inst.object_to_world * vec4(a_position, 1.0);
   v_world = world.xyz;
-  v_normal = u_normal_to_world * a_normal;
+  v_normal = mat3(inst.normal_to_world) * a_normal;
+  v_primitive_base = inst.primitive_base.x;
   gl_Position = u_world_to_clip * world;
 }
 )glsl";
@@ -33,11 +43,11 @@ inline constexpr const char* kGBufferFragmentShader = R"glsl(
 #version 450 core
 in vec3 v_world;
 in vec3 v_normal;
+flat in uint v_primitive_base;
 uniform vec3 u_eye;
 uniform vec3 u_forward;
 uniform vec3 u_ka, u_kd, u_ks, u_ke;
 uniform float u_shininess;
-uniform uint u_primitive_base;  // the instance's first triangle in the frame
 layout(location = 0) out vec4 o_position_view_depth;
 layout(location = 1) out vec4 o_normal_shininess;
 layout(location = 2) out vec4 o_ka_ke_r;
@@ -56,7 +66,7 @@ void main() {
     vec3 c = normalize(cross(dFdx(v_world), dFdy(v_world)));
     n = gl_FrontFacing ? c : -c;
   }
-  uint visibility = u_primitive_base + uint(gl_PrimitiveID);
+  uint visibility = v_primitive_base + uint(gl_PrimitiveID);  // gl_PrimitiveID restarts per instance
   if (!gl_FrontFacing) {  // a drawn back face is double-sided: lit from the viewer's side
     n = -n;
     visibility |= 0x80000000u;
