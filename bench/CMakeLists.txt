@@ -21,3 +21,11 @@ target_link_libraries(tessera_bench_kernels PRIVATE tessera::tessera tessera_lig
 
 # The llvmpipe yardstick (built when EGL and OpenGL are found).
 add_subdirectory(llvmpipe)
+
+# The textured G-buffer against the same materials' factors (DamagedHelmet
+# from the shared sample models beside the repository).
+add_executable(tessera_bench_textures bench_textures.cpp)
+target_link_libraries(tessera_bench_textures PRIVATE tessera::tessera benchmark::benchmark
+                      tessera_warnings)
+target_compile_definitions(tessera_bench_textures PRIVATE
+                           TESSERA_BENCH_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets")
