@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 namespace tessera {
 namespace {
@@ -45,6 +50,21 @@ void downsample(const uint8_t* src, int sw, int sh, uint8_t* dst, int dw, int dh
   }
 }
 
+// Reserves the texel storage and asks for transparent huge pages before it
+// is first touched: sampling walks texel rows a page apart (a 1024-texel
+// RGBA8 row is 4 KiB), and with 4 KiB pages nearly every bilinear lookup
+// was a TLB miss. A hint only: without THP the pages are ordinary ones.
+void reserveTexels(std::vector<uint8_t>& texels, size_t bytes) {
+  texels.reserve(bytes);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(texels.data()) + kHugePage - 1) & ~(kHugePage - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(texels.data()) + bytes) & ~(kHugePage - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#endif
+  texels.resize(bytes);
+}
+
 }  // namespace
 
 const std::array<float, 256> kSrgbToLinear = makeSrgbTable();
@@ -66,7 +86,7 @@ Texture makeTexture(const uint8_t* rgba, int width, int height, ColorSpace color
   Texture t;
   t.name = std::move(name);
   t.color_space = color_space;
-  t.texels.resize(textureBytes(width, height));
+  reserveTexels(t.texels, size_t(textureBytes(width, height)));
   int w = width, h = height;
   size_t offset = 0;
   while (true) {

@@ -22,6 +22,13 @@ struct TextureSlot {
   uint8_t texcoord = 0;
   bool transformed = false;
   float m[6] = {1, 0, 0, 0, 1, 0};  // uv' = (m0 u + m1 v + m2, m3 u + m4 v + m5)
+  // The levels as the SIMD sampler (gbuffer/resolve_avx512.cpp) indexes
+  // them, one 32-bit lane per level: width, height and byte offset into
+  // Texture::texels. simd: the chain fits (at most kSimdLevels levels,
+  // texels addressable by int32); otherwise the scalar sampler runs.
+  static constexpr int kSimdLevels = 16;
+  bool simd = false;
+  int32_t level_width[kSimdLevels] = {}, level_height[kSimdLevels] = {}, level_offset[kSimdLevels] = {};
 };
 
 TextureSlot makeTextureSlot(const TextureRef& ref, const std::vector<std::shared_ptr<const Texture>>& textures);
@@ -32,6 +39,7 @@ extern const std::array<float, 256> kSrgbToLinear;
 namespace texture_detail {
 
 inline int wrapIndex(int i, int n, Wrap w) {
+  if (unsigned(i) < unsigned(n)) return i;  // inside: every mode keeps it (no division)
   switch (w) {
     case Wrap::ClampToEdge: return i < 0 ? 0 : (i >= n ? n - 1 : i);
     case Wrap::MirroredRepeat: {
