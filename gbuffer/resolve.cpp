@@ -55,8 +55,28 @@ bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, c
   return clampBarycentrics(glm::dot(tv, pv) * inv, glm::dot(ray.direction, qv) * inv, bary);
 }
 
+namespace {
+
+void prepareEntry(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
+                  bool gouraud, uint32_t vis, PrimitiveResolve& r);
+
+bool slotSimd(const TextureSlot& s) { return !s.texture || (s.simd && s.texcoord < 2); }
+
+}  // namespace
+
 void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
                       bool gouraud, uint32_t vis, PrimitiveResolve& r) {
+  prepareEntry(g, camera, perspective, gouraud, vis, r);
+  const MaterialTextures& t = *r.textures;
+  r.simd_textured = t.textured && !r.colored && (!t.normal.texture || r.has_tangents) &&
+                    slotSimd(t.base_color) && slotSimd(t.metallic_roughness) &&
+                    slotSimd(t.emissive) && slotSimd(t.normal);
+}
+
+namespace {
+
+void prepareEntry(const FrameGeometry& g, const FrameCamera& camera, bool perspective,
+                  bool gouraud, uint32_t vis, PrimitiveResolve& r) {
   // Runs about once per visible triangle per tile: only what every pixel
   // needs is computed here; the texture and vertex-colour inputs only for
   // primitives that use them, the face normal only where a pixel needs it.
@@ -142,6 +162,8 @@ void preparePrimitive(const FrameGeometry& g, const FrameCamera& camera, bool pe
   r.tangent[0] = r.tangent[1] = r.tangent[2] = t;
   r.has_tangents = true;
 }
+
+}  // namespace
 
 Vec3 PrimitiveResolve::faceNormal() const {
   return Vec3(glm::normalize(glm::cross(p1 - p0, p2 - p0)));
@@ -562,6 +584,7 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   segment.width = camera.width;
   segment.half_width = camera.half_width;
   segment.gouraud = gouraud;
+  segment.da = image_plane.da;
   for (int k = 0; k < 3; ++k) {
     segment.right[k] = r[k];
     segment.eye[k] = camera.eye[k];
@@ -583,12 +606,18 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
         uint64_t redo = 0;
         for (int i = 0; i < x1 - x0; ++i) {
           offset[i] = entry[i] < 0 ? -1 : entry[i] * int32_t(sizeof(PrimitiveResolve));
-          if (entry[i] >= 0 && primitives.entry(entry[i]).shaded) redo |= uint64_t(1) << i;
+          if (entry[i] >= 0) {
+            const PrimitiveResolve& e = primitives.entry(entry[i]);
+            if (e.shaded && !e.simd_textured) redo |= uint64_t(1) << i;
+          }
         }
         for (int i = x1 - x0; i < kSegment; ++i) offset[i] = -1;
         segment.count = x1 - x0;
         segment.x0 = x0;
         for (int k = 0; k < 3; ++k) segment.row_dir[k] = row_dir[k];
+        // uvFootprint's neighbour one row down: ImagePlane's f + (b + db) u.
+        const DVec3 row_dir_down = image_plane.f + (b + image_plane.db) * image_plane.u;
+        for (int k = 0; k < 3; ++k) segment.row_dir_down[k] = row_dir_down[k];
 #if TESSERA_HAVE_AVX512
         redo |= resolveSegmentAvx512(segment, &stage.v[0][0]);
 #endif

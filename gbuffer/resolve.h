@@ -74,6 +74,10 @@ struct PrimitiveResolve {
   const MaterialTextures* textures = nullptr;
   bool colored = false;       // some vertex colour is not white
   bool shaded = false;        // textured or colored: the coefficients vary per pixel
+  // Textured, without vertex colours, every texture within the SIMD
+  // sampler's limits (TextureSlot::simd) and tangents where normal-mapped:
+  // the SIMD kernel resolves it (textures included) without the scalar path.
+  bool simd_textured = false;
   // Filled only for textured materials (uv) and normal-mapped ones (tangent).
   bool has_tangents = false;
   Vec2 uv[2][3];              // TEXCOORD_0 and _1 of the three vertices

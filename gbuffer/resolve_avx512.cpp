@@ -3,7 +3,9 @@
 // scalar loop (gbuffer/resolve.cpp); the comments name it.
 #include <immintrin.h>
 
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 
 #include "gbuffer/resolve_kernel.h"
@@ -50,6 +52,513 @@ struct GroupEntries {
 
 constexpr size_t kDouble = sizeof(double), kFloat = sizeof(float);
 
+// ---------------------------------------------------------------------------
+// Texture sampling, 8 lanes: scene/texture_sampling.h's sampleSlot with every
+// expression in the same order (no contraction), so each lane gets the
+// scalar sampler's bits. Texels come from masked gathers (inactive lanes
+// read nothing); sRGB codes through kSrgbToLinear, gathered too.
+
+inline __m256 select(__m256 mask, __m256 if_true, __m256 if_false) {
+  return _mm256_blendv_ps(if_false, if_true, mask);
+}
+inline __m256i select(__m256i mask, __m256i if_true, __m256i if_false) {
+  return _mm256_blendv_epi8(if_false, if_true, mask);
+}
+inline __m256 mix(__m256 a, __m256 b, __m256 t) {  // glm::mix: a * (1 - t) + b * t
+  return _mm256_add_ps(_mm256_mul_ps(a, _mm256_sub_ps(_mm256_set1_ps(1.0f), t)), _mm256_mul_ps(b, t));
+}
+
+// i mod n rounded toward minus infinity, exact in double for any int32 i.
+inline __m256i floorMod(__m256i i, __m256i n) {
+  const __m512d id = _mm512_cvtepi32_pd(i), nd = _mm512_cvtepi32_pd(n);
+  const __m512d q =
+      _mm512_roundscale_pd(_mm512_div_pd(id, nd), _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+  return _mm512_cvtpd_epi32(_mm512_sub_pd(id, _mm512_mul_pd(q, nd)));
+}
+
+// texture_detail::wrapIndex: indices already in [0, n) (nearly all) stay.
+inline __m256i wrapIndex(__m256i i, __m256i n, Wrap w) {
+  const __m256i sign = _mm256_set1_epi32(INT32_MIN);
+  const __m256i inside = _mm256_cmpgt_epi32(_mm256_xor_si256(n, sign), _mm256_xor_si256(i, sign));
+  if (_mm256_movemask_epi8(inside) == -1) return i;
+  const __m256i one = _mm256_set1_epi32(1);
+  switch (w) {
+    case Wrap::ClampToEdge:
+      return _mm256_max_epi32(_mm256_min_epi32(i, _mm256_sub_epi32(n, one)), _mm256_setzero_si256());
+    case Wrap::MirroredRepeat: {
+      const __m256i period = _mm256_add_epi32(n, n);
+      const __m256i k = floorMod(i, period);
+      return select(_mm256_cmpgt_epi32(n, k), k, _mm256_sub_epi32(_mm256_sub_epi32(period, one), k));
+    }
+    case Wrap::Repeat:
+    default: return floorMod(i, n);
+  }
+}
+
+// texture_detail::reduce.
+inline __m256 reduce(__m256 t, Wrap w) {
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 a = _mm256_and_ps(t, abs_mask);
+  const __m256 big = _mm256_cmp_ps(a, _mm256_set1_ps(float(1 << 20)), _CMP_NLT_UQ);
+  if (_mm256_movemask_ps(big) == 0) return t;
+  const __m256 finite = _mm256_cmp_ps(a, _mm256_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ);
+  __m256 r;
+  if (w == Wrap::ClampToEdge) {
+    r = select(_mm256_cmp_ps(t, _mm256_setzero_ps(), _CMP_LT_OQ), _mm256_setzero_ps(), _mm256_set1_ps(1.0f));
+  } else {  // std::fmod(t, 2.0f), exact: t - 2 trunc(t / 2)
+    const __m256 half = _mm256_round_ps(_mm256_mul_ps(t, _mm256_set1_ps(0.5f)), _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+    r = _mm256_sub_ps(t, _mm256_mul_ps(half, _mm256_set1_ps(2.0f)));
+  }
+  r = _mm256_and_ps(r, finite);  // not finite: 0
+  return select(big, r, t);
+}
+
+inline __m256i lookup(__m256i index, const int32_t* table) {  // table[index], index in [0, 16)
+  const __m256i lo = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(table)), index);
+  const __m256i hi = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(table + 8)), index);
+  return select(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(7)), hi, lo);
+}
+
+// Where one slot's lanes read: up to two levels (f blends the second), per
+// level the byte offsets of the bilinear quad's texels (x0 y0, x1 y0, x0 y1,
+// x1 y1) and its fractions; a nearest lane reads one texel four times with
+// zero fractions, which the blends return exactly.
+struct Taps {
+  __m256i offset[2][4];
+  __m256 ax[2], ay[2];
+  __m256 f;
+  bool second = false;  // some lane blends the second level
+};
+
+// The slot's uv and derivatives after its transform (sampleSlot).
+struct SlotUv {
+  __m256 u, v, dudx, dvdx, dudy, dvdy;
+};
+inline SlotUv transformUv(const TextureSlot& slot, SlotUv in) {
+  if (!slot.transformed) return in;
+  const float* m = slot.m;
+  const __m256 m0 = _mm256_set1_ps(m[0]), m1 = _mm256_set1_ps(m[1]), m2 = _mm256_set1_ps(m[2]);
+  const __m256 m3 = _mm256_set1_ps(m[3]), m4 = _mm256_set1_ps(m[4]), m5 = _mm256_set1_ps(m[5]);
+  auto lin = [](__m256 a, __m256 x, __m256 b, __m256 y) {
+    return _mm256_add_ps(_mm256_mul_ps(a, x), _mm256_mul_ps(b, y));
+  };
+  SlotUv out;
+  out.u = _mm256_add_ps(lin(m0, in.u, m1, in.v), m2);
+  out.v = _mm256_add_ps(lin(m3, in.u, m4, in.v), m5);
+  out.dudx = lin(m0, in.dudx, m1, in.dvdx);
+  out.dvdx = lin(m3, in.dudx, m4, in.dvdx);
+  out.dudy = lin(m0, in.dudy, m1, in.dvdy);
+  out.dvdy = lin(m3, in.dudy, m4, in.dvdy);
+  return out;
+}
+
+// The last rho^2 whose log2 was taken, per lane, and its lod: slots of the
+// same size on the same uv share it (the helmet's four textures do).
+struct LodCache {
+  alignas(32) float rho2[8];
+  alignas(32) float lod[8];
+  float max_level = -1.0f;
+  __mmask8 valid = 0;
+};
+
+Taps computeTaps(const TextureSlot& slot, const SlotUv& uv, __mmask8 active, LodCache& cache) {
+  const Texture& t = *slot.texture;
+  const Sampler& s = slot.sampler;
+  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+  // sampleTexture: rho^2 = fmax(|dx|^2, |dy|^2) in level-0 texels.
+  const __m256 w = _mm256_set1_ps(float(slot.level_width[0])), h = _mm256_set1_ps(float(slot.level_height[0]));
+  const __m256 rx = _mm256_mul_ps(uv.dudx, w), ry = _mm256_mul_ps(uv.dvdx, h);
+  const __m256 qx = _mm256_mul_ps(uv.dudy, w), qy = _mm256_mul_ps(uv.dvdy, h);
+  const __m256 a2 = _mm256_add_ps(_mm256_mul_ps(rx, rx), _mm256_mul_ps(ry, ry));
+  const __m256 b2 = _mm256_add_ps(_mm256_mul_ps(qx, qx), _mm256_mul_ps(qy, qy));
+  // std::fmax: the other operand where one is NaN (max_ps returns b2 then).
+  const __m256 rho2 = select(_mm256_cmp_ps(b2, b2, _CMP_UNORD_Q), a2, _mm256_max_ps(a2, b2));
+  const __m256 minify = _mm256_cmp_ps(rho2, one, _CMP_GT_OQ);
+  const __mmask8 minifying = __mmask8(_mm256_movemask_ps(minify)) & active;
+  const int levels = int(t.levels.size());
+  __m256i l0 = _mm256_setzero_si256(), l1 = l0;
+  __m256 f = zero;
+  Taps taps;
+  if (minifying != 0 && s.mipmaps && levels > 1) {
+    // lod = fmin(0.5 log2(rho^2), last level), log2 per lane as the scalar code calls it.
+    const float max_level = float(levels - 1);
+    if (cache.max_level != max_level) {
+      cache.valid = 0;
+      cache.max_level = max_level;
+    }
+    alignas(32) float r2[8], lod[8];
+    _mm256_store_ps(r2, rho2);
+    for (int i = 0; i < 8; ++i) {
+      lod[i] = 0.0f;
+      if (!(minifying >> i & 1)) continue;
+      if ((cache.valid >> i & 1) && cache.max_level == max_level &&
+          __builtin_memcmp(&cache.rho2[i], &r2[i], sizeof(float)) == 0) {
+        lod[i] = cache.lod[i];
+        continue;
+      }
+      lod[i] = std::fmin(0.5f * std::log2(r2[i]), max_level);
+      cache.rho2[i] = r2[i];
+      cache.lod[i] = lod[i];
+      cache.valid |= __mmask8(1u << i);
+    }
+    const __m256 lods = _mm256_and_ps(_mm256_load_ps(lod), minify);  // magnifying lanes: level 0
+    if (s.mip == Filter::Nearest) {
+      l0 = _mm256_cvttps_epi32(_mm256_floor_ps(_mm256_add_ps(lods, _mm256_set1_ps(0.5f))));
+      l1 = l0;
+    } else {
+      l0 = _mm256_cvttps_epi32(lods);  // size_t(lod), lod >= 0
+      f = _mm256_sub_ps(lods, _mm256_cvtepi32_ps(l0));
+      const __m256i next = _mm256_add_epi32(l0, _mm256_set1_epi32(1));
+      const __m256i has_next = _mm256_cmpgt_epi32(_mm256_set1_epi32(levels), next);
+      l1 = select(has_next, next, l0);
+      f = _mm256_and_ps(f, _mm256_castsi256_ps(has_next));  // the last level alone
+      taps.second = (_mm256_movemask_ps(_mm256_cmp_ps(f, zero, _CMP_GT_OQ)) & active) != 0;
+    }
+  }
+  taps.f = f;
+  // Within a level: magnifying lanes filter with mag, minifying ones with min.
+  const bool mag_nearest = s.mag == Filter::Nearest, min_nearest = s.min == Filter::Nearest;
+  const __m256 nearest = mag_nearest == min_nearest
+                             ? (mag_nearest ? _mm256_castsi256_ps(_mm256_set1_epi32(-1)) : zero)
+                             : (min_nearest ? minify : _mm256_andnot_ps(minify, _mm256_castsi256_ps(_mm256_set1_epi32(-1))));
+  const bool any_nearest = (_mm256_movemask_ps(nearest) & active) != 0;
+  const bool any_linear = (~_mm256_movemask_ps(nearest) & active) != 0;
+  const __m256 u = reduce(uv.u, s.wrap_s), v = reduce(uv.v, s.wrap_t);
+  const __m256 half = _mm256_set1_ps(0.5f);
+  const __m256i one_i = _mm256_set1_epi32(1);
+  for (int k = 0; k < (taps.second ? 2 : 1); ++k) {
+    const __m256i level = k == 0 ? l0 : l1;
+    const __m256i wl = lookup(level, slot.level_width), hl = lookup(level, slot.level_height);
+    const __m256i ol = lookup(level, slot.level_offset);
+    const __m256 wf = _mm256_cvtepi32_ps(wl), hf = _mm256_cvtepi32_ps(hl);
+    __m256i xa = _mm256_setzero_si256(), xb = xa, ya = xa, yb = xa;
+    __m256 ax = zero, ay = zero;
+    if (any_linear) {
+      const __m256 fx = _mm256_sub_ps(_mm256_mul_ps(u, wf), half);
+      const __m256 fy = _mm256_sub_ps(_mm256_mul_ps(v, hf), half);
+      const __m256 x0f = _mm256_floor_ps(fx), y0f = _mm256_floor_ps(fy);
+      ax = _mm256_sub_ps(fx, x0f);
+      ay = _mm256_sub_ps(fy, y0f);
+      const __m256i x0 = _mm256_cvttps_epi32(x0f), y0 = _mm256_cvttps_epi32(y0f);
+      xa = wrapIndex(x0, wl, s.wrap_s);
+      xb = wrapIndex(_mm256_add_epi32(x0, one_i), wl, s.wrap_s);
+      ya = wrapIndex(y0, hl, s.wrap_t);
+      yb = wrapIndex(_mm256_add_epi32(y0, one_i), hl, s.wrap_t);
+    }
+    if (any_nearest) {
+      const __m256i xn = wrapIndex(_mm256_cvttps_epi32(_mm256_floor_ps(_mm256_mul_ps(u, wf))), wl, s.wrap_s);
+      const __m256i yn = wrapIndex(_mm256_cvttps_epi32(_mm256_floor_ps(_mm256_mul_ps(v, hf))), hl, s.wrap_t);
+      const __m256i near_i = _mm256_castps_si256(nearest);
+      xa = select(near_i, xn, xa);
+      xb = select(near_i, xn, xb);
+      ya = select(near_i, yn, ya);
+      yb = select(near_i, yn, yb);
+      ax = _mm256_andnot_ps(nearest, ax);
+      ay = _mm256_andnot_ps(nearest, ay);
+    }
+    // (y w + x) * 4 bytes past the level's offset.
+    const __m256i row_a = _mm256_mullo_epi32(ya, wl), row_b = _mm256_mullo_epi32(yb, wl);
+    auto at = [&](__m256i row, __m256i x) {
+      return _mm256_add_epi32(ol, _mm256_slli_epi32(_mm256_add_epi32(row, x), 2));
+    };
+    taps.offset[k][0] = at(row_a, xa);
+    taps.offset[k][1] = at(row_a, xb);
+    taps.offset[k][2] = at(row_b, xa);
+    taps.offset[k][3] = at(row_b, xb);
+    taps.ax[k] = ax;
+    taps.ay[k] = ay;
+  }
+  return taps;
+}
+
+// Whether two slots read the same texels with the same weights at every
+// lane: same level sizes, sampler, texcoord set and transform.
+bool sameTaps(const TextureSlot& a, const TextureSlot& b) {
+  const Sampler &s = a.sampler, &t = b.sampler;
+  if (a.texcoord != b.texcoord || a.transformed != b.transformed ||
+      a.texture->levels.size() != b.texture->levels.size() || s.wrap_s != t.wrap_s ||
+      s.wrap_t != t.wrap_t || s.mag != t.mag || s.min != t.min || s.mipmaps != t.mipmaps || s.mip != t.mip)
+    return false;
+  if (a.transformed && __builtin_memcmp(a.m, b.m, sizeof(a.m)) != 0) return false;
+  return __builtin_memcmp(a.level_width, b.level_width, sizeof(a.level_width)) == 0 &&
+         __builtin_memcmp(a.level_height, b.level_height, sizeof(a.level_height)) == 0;
+}
+
+// The slot's linear channels (bit c of channels: channel c wanted) at its taps.
+void filterTaps(const TextureSlot& slot, const Taps& taps, __mmask8 active, unsigned channels,
+                __m256 out[4]) {
+  const Texture& t = *slot.texture;
+  const int* const texels = reinterpret_cast<const int*>(t.texels.data());
+  const bool srgb = t.color_space == ColorSpace::Srgb;
+  const __m256i lanes = _mm256_cmpgt_epi32(
+      _mm256_and_si256(_mm256_set1_epi32(active), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
+      _mm256_setzero_si256());
+  const __m256 lanes_f = _mm256_castsi256_ps(lanes);
+  const __m256i byte = _mm256_set1_epi32(0xff);
+  const __m256 inv255 = _mm256_set1_ps(1.0f / 255.0f);
+  __m256 level[2][4];
+  for (int k = 0; k < (taps.second ? 2 : 1); ++k) {
+    __m256i texel[4];
+    for (int q = 0; q < 4; ++q)
+      texel[q] = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), texels, taps.offset[k][q], lanes, 1);
+    for (int c = 0; c < 4; ++c) {
+      if (!(channels >> c & 1)) continue;
+      __m256 v[4];
+      for (int q = 0; q < 4; ++q) {
+        const __m256i code = _mm256_and_si256(_mm256_srli_epi32(texel[q], 8 * c), byte);
+        v[q] = (srgb && c < 3)
+                   ? _mm256_mask_i32gather_ps(_mm256_setzero_ps(), kSrgbToLinear.data(), code, lanes_f, 4)
+                   : _mm256_mul_ps(_mm256_cvtepi32_ps(code), inv255);
+      }
+      // sampleLevel: mix(mix(t00, t10, ax), mix(t01, t11, ax), ay)
+      level[k][c] = mix(mix(v[0], v[1], taps.ax[k]), mix(v[2], v[3], taps.ax[k]), taps.ay[k]);
+    }
+  }
+  for (int c = 0; c < 4; ++c) {
+    if (!(channels >> c & 1)) continue;
+    out[c] = taps.second ? mix(level[0][c], level[1][c], taps.f) : level[0][c];
+  }
+}
+
+}  // namespace
+
+void sampleSlotAvx512(const TextureSlot& slot, int lanes, const float* u, const float* v,
+                      const float* dudx, const float* dvdx, const float* dudy, const float* dvdy,
+                      float* rgba) {
+  alignas(32) float in[6][8] = {};
+  for (int i = 0; i < lanes && i < 8; ++i) {
+    in[0][i] = u[i];
+    in[1][i] = v[i];
+    in[2][i] = dudx[i];
+    in[3][i] = dvdx[i];
+    in[4][i] = dudy[i];
+    in[5][i] = dvdy[i];
+  }
+  const __mmask8 active = __mmask8(lanes >= 8 ? 0xff : (1u << lanes) - 1);
+  SlotUv uv{_mm256_load_ps(in[0]), _mm256_load_ps(in[1]), _mm256_load_ps(in[2]),
+            _mm256_load_ps(in[3]), _mm256_load_ps(in[4]), _mm256_load_ps(in[5])};
+  uv = transformUv(slot, uv);
+  LodCache cache;
+  const Taps taps = computeTaps(slot, uv, active, cache);
+  __m256 out[4];
+  filterTaps(slot, taps, active, 0xf, out);
+  alignas(32) float result[4][8];
+  for (int c = 0; c < 4; ++c) _mm256_store_ps(result[c], out[c]);
+  for (int c = 0; c < 4; ++c)
+    for (int i = 0; i < lanes && i < 8; ++i) rgba[c * 8 + i] = result[c][i];
+}
+
+namespace {
+
+// The material of a group's textured lanes, per pixel: texturedSurface
+// (resolve.cpp) and mappedCoefficients (surface_coefficients.h) in SIMD.
+struct TexturedLanes {
+  __m256 ka[3], kd[3], ks[3], ke[3], shininess;
+  __m256 n[3];
+};
+
+// std::clamp(v, lo, hi): v < lo ? lo : (hi < v ? hi : v).
+inline __m256 clampStd(__m256 v, __m256 lo, __m256 hi) {
+  return select(_mm256_cmp_ps(v, lo, _CMP_LT_OQ), lo, select(_mm256_cmp_ps(hi, v, _CMP_LT_OQ), hi, v));
+}
+
+// Which earlier slot (0-3: base, metal-rough, emissive, normal) each slot
+// shares its taps with, or itself; remembered for the last material seen.
+struct TapSharing {
+  const MaterialTextures* material = nullptr;
+  int source[4] = {0, 1, 2, 3};
+  void update(const MaterialTextures& t) {
+    if (material == &t) return;
+    material = &t;
+    const TextureSlot* slots[4] = {&t.base_color, &t.metallic_roughness, &t.emissive, &t.normal};
+    for (int k = 0; k < 4; ++k) {
+      source[k] = k;
+      if (!slots[k]->texture) continue;
+      for (int j = 0; j < k; ++j) {
+        if (slots[j]->texture && source[j] == j && sameTaps(*slots[j], *slots[k])) {
+          source[k] = j;
+          break;
+        }
+      }
+    }
+  }
+};
+
+// One texcoord set's uv and derivatives at the group's samples
+// (resolve.cpp's uvFootprint).
+SlotUv footprint(const GroupEntries& g, int set, __m256 f0, __m256 f1, __m256 f2, __m256 s1x,
+                 __m256 s2x, __m256 okx, __m256 s1y, __m256 s2y, __m256 oky) {
+  using PR = PrimitiveResolve;
+  __m256 uv[3][2];
+  for (int v = 0; v < 3; ++v)
+    for (int c = 0; c < 2; ++c)
+      uv[v][c] = g.f(offsetof(PR, uv) + (size_t(set) * 3 + size_t(v)) * sizeof(Vec2) + size_t(c) * kFloat);
+  SlotUv out;
+  __m256 at[2], dx[2], dy[2];
+  for (int c = 0; c < 2; ++c) {
+    // w0 uv0 + w1 uv1 + w2 uv2; e1 = uv1 - uv0, e2 = uv2 - uv0
+    at[c] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(f0, uv[0][c]), _mm256_mul_ps(f1, uv[1][c])),
+                          _mm256_mul_ps(f2, uv[2][c]));
+    const __m256 e1 = _mm256_sub_ps(uv[1][c], uv[0][c]), e2 = _mm256_sub_ps(uv[2][c], uv[0][c]);
+    dx[c] = _mm256_and_ps(_mm256_add_ps(_mm256_mul_ps(s1x, e1), _mm256_mul_ps(s2x, e2)), okx);
+    dy[c] = _mm256_and_ps(_mm256_add_ps(_mm256_mul_ps(s1y, e1), _mm256_mul_ps(s2y, e2)), oky);
+  }
+  const __m256 sum = _mm256_add_ps(_mm256_add_ps(_mm256_add_ps(dx[0], dx[1]), dy[0]), dy[1]);
+  const __m256 finite = _mm256_cmp_ps(_mm256_and_ps(sum, _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff))),
+                                      _mm256_set1_ps(std::numeric_limits<float>::infinity()), _CMP_LT_OQ);
+  out.u = at[0];
+  out.v = at[1];
+  out.dudx = _mm256_and_ps(dx[0], finite);
+  out.dvdx = _mm256_and_ps(dx[1], finite);
+  out.dudy = _mm256_and_ps(dy[0], finite);
+  out.dvdy = _mm256_and_ps(dy[1], finite);
+  return out;
+}
+
+inline __m256 laneMask(__mmask8 m) {
+  return _mm256_castsi256_ps(_mm256_cmpgt_epi32(
+      _mm256_and_si256(_mm256_set1_epi32(m), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
+      _mm256_setzero_si256()));
+}
+
+// The textured lanes' coefficients and normal: the footprint from the
+// plane barycentrics at the sample (b1, b2) and at its right and lower
+// neighbours, the material's textures sampled, mapped, normal-mapped.
+TexturedLanes shadeTextured(const ResolveSegmentInput& in, const GroupEntries& g, const PrimitiveResolve& first,
+                            __mmask8 textured, __m512d a, __m512d b1, __m512d b2, __mmask8 solvable,
+                            __m256 f0, __m256 f1, __m256 f2, const __m256 n[3], TapSharing& sharing) {
+  using PR = PrimitiveResolve;
+  const MaterialTextures& t = *first.textures;
+  const Material& m = *first.material;
+  sharing.update(t);
+  const __m512d zero_d = _mm512_setzero_pd(), one_d = _mm512_set1_pd(1.0);
+  const __m512d inf_d = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+  const size_t det_v = offsetof(PR, det_v), b1_v = offsetof(PR, b1_v), b2_v = offsetof(PR, b2_v);
+  const __m512d dvx = g.d(det_v), dvy = g.d(det_v + kDouble), dvz = g.d(det_v + 2 * kDouble);
+  const __m512d b1x_ = g.d(b1_v), b1y_ = g.d(b1_v + kDouble), b1z_ = g.d(b1_v + 2 * kDouble);
+  const __m512d b2x_ = g.d(b2_v), b2y_ = g.d(b2_v + kDouble), b2z_ = g.d(b2_v + 2 * kDouble);
+  const __m512d rx = _mm512_set1_pd(in.right[0]), ry = _mm512_set1_pd(in.right[1]), rz = _mm512_set1_pd(in.right[2]);
+  // planeBarycentrics through row + a' r: (c1, c2) and whether the ray meets the plane.
+  auto plane = [&](const double* row, __m512d a_, __m512d& c1, __m512d& c2) {
+    const __m512d dx = _mm512_add_pd(_mm512_set1_pd(row[0]), _mm512_mul_pd(a_, rx));
+    const __m512d dy = _mm512_add_pd(_mm512_set1_pd(row[1]), _mm512_mul_pd(a_, ry));
+    const __m512d dz = _mm512_add_pd(_mm512_set1_pd(row[2]), _mm512_mul_pd(a_, rz));
+    const __m512d det = dot3(dx, dy, dz, dvx, dvy, dvz);
+    const __mmask8 ok = _mm512_cmp_pd_mask(det, zero_d, _CMP_NEQ_UQ) &
+                        _mm512_cmp_pd_mask(_mm512_abs_pd(det), inf_d, _CMP_LT_OQ);
+    const __m512d inv = _mm512_div_pd(one_d, det);
+    c1 = _mm512_mul_pd(dot3(dx, dy, dz, b1x_, b1y_, b1z_), inv);
+    c2 = _mm512_mul_pd(dot3(dx, dy, dz, b2x_, b2y_, b2z_), inv);
+    return ok;
+  };
+  __m512d b1x, b2x, b1y, b2y;
+  const __mmask8 okx = solvable & plane(in.row_dir, _mm512_add_pd(a, _mm512_set1_pd(in.da)), b1x, b2x);
+  const __mmask8 oky = solvable & plane(in.row_dir_down, a, b1y, b2y);
+  const __m256 s1x = _mm512_cvtpd_ps(_mm512_sub_pd(b1x, b1)), s2x = _mm512_cvtpd_ps(_mm512_sub_pd(b2x, b2));
+  const __m256 s1y = _mm512_cvtpd_ps(_mm512_sub_pd(b1y, b1)), s2y = _mm512_cvtpd_ps(_mm512_sub_pd(b2y, b2));
+  const __m256 okx_f = laneMask(okx), oky_f = laneMask(oky);
+
+  const TextureSlot* const slots[4] = {&t.base_color, &t.metallic_roughness, &t.emissive, &t.normal};
+  const unsigned channels[4] = {0x7, 0x6, 0x7, 0x7};  // rgb; g, b; rgb; rgb
+  const uint8_t fixed = m.phong_fixed;
+  bool wanted[4];
+  for (int k = 0; k < 4; ++k) wanted[k] = slots[k]->texture != nullptr;
+  if (fixed & kPhongEmission) wanted[2] = false;  // ke stays the material's
+  SlotUv sets[2];
+  bool have_set[2] = {false, false};
+  Taps taps[4];
+  LodCache cache;
+  __m256 sample[4][4];
+  for (int k = 0; k < 4; ++k) {
+    if (!wanted[k]) continue;
+    const TextureSlot& slot = *slots[k];
+    const int set = slot.texcoord;
+    if (!have_set[set]) {
+      sets[set] = footprint(g, set, f0, f1, f2, s1x, s2x, okx_f, s1y, s2y, oky_f);
+      have_set[set] = true;
+    }
+    const int source = sharing.source[k];
+    if (source != k && wanted[source]) {
+      taps[k] = taps[source];
+    } else {
+      taps[k] = computeTaps(slot, transformUv(slot, sets[set]), textured, cache);
+    }
+    filterTaps(slot, taps[k], textured, channels[k], sample[k]);
+  }
+
+  // mappedCoefficients
+  TexturedLanes out;
+  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+  __m256 base[3];
+  for (int c = 0; c < 3; ++c) {
+    base[c] = _mm256_set1_ps(m.base_color[c]);
+    if (wanted[0]) base[c] = _mm256_mul_ps(base[c], sample[0][c]);
+  }
+  __m256 metallic = _mm256_set1_ps(m.metallic), roughness = _mm256_set1_ps(m.roughness);
+  if (wanted[1]) {
+    roughness = _mm256_mul_ps(roughness, sample[1][1]);
+    metallic = _mm256_mul_ps(metallic, sample[1][2]);
+  }
+  // mapMetallicRoughness
+  const __m256 mc = clampStd(metallic, zero, one), rc = clampStd(roughness, zero, one);
+  const __m256 rho4 = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(rc, rc), rc), rc);
+  const __m256 one_minus_m = _mm256_sub_ps(one, mc);
+  const __m256 top = _mm256_set1_ps(2048.0f);
+  const __m256 shininess =
+      select(_mm256_cmp_ps(rho4, zero, _CMP_GT_OQ),
+             clampStd(_mm256_sub_ps(_mm256_div_ps(_mm256_set1_ps(2.0f), rho4), _mm256_set1_ps(2.0f)), one, top), top);
+  for (int c = 0; c < 3; ++c) {
+    const __m256 kd = _mm256_mul_ps(base[c], one_minus_m);
+    const __m256 ks = _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(0.04f), one_minus_m), _mm256_mul_ps(base[c], mc));
+    out.ka[c] = (fixed & kPhongAmbient) ? _mm256_set1_ps(m.ambient[c]) : base[c];
+    out.kd[c] = (fixed & kPhongDiffuse) ? _mm256_set1_ps(m.diffuse[c]) : kd;
+    out.ks[c] = (fixed & kPhongSpecular) ? _mm256_set1_ps(m.specular[c]) : ks;
+    out.ke[c] = _mm256_set1_ps(m.emission[c]);
+    if (wanted[2]) out.ke[c] = _mm256_mul_ps(out.ke[c], sample[2][c]);
+  }
+  out.shininess = (fixed & kPhongShininess) ? _mm256_set1_ps(m.shininess) : shininess;
+
+  for (int c = 0; c < 3; ++c) out.n[c] = n[c];
+  if (!wanted[3]) return out;
+  // The normal map (texturedSurface): tangent-space xy scaled, the
+  // interpolated tangent made orthogonal to n, the perturbed normal unit.
+  const __m256 scale = _mm256_set1_ps(m.normal_scale);
+  __m256 tn[3];
+  for (int c = 0; c < 3; ++c)
+    tn[c] = _mm256_sub_ps(_mm256_mul_ps(sample[3][c], _mm256_set1_ps(2.0f)), one);
+  tn[0] = _mm256_mul_ps(tn[0], scale);
+  tn[1] = _mm256_mul_ps(tn[1], scale);
+  __m256 tw[4];
+  for (int c = 0; c < 4; ++c) {
+    const size_t at = offsetof(PR, tangent) + size_t(c) * kFloat;
+    tw[c] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(f0, g.f(at)), _mm256_mul_ps(f1, g.f(at + sizeof(Vec4)))),
+                          _mm256_mul_ps(f2, g.f(at + 2 * sizeof(Vec4))));
+  }
+  const __m256 inf = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+  const __m256 d = dot3(n[0], n[1], n[2], tw[0], tw[1], tw[2]);
+  __m256 tangent[3];
+  for (int c = 0; c < 3; ++c) tangent[c] = _mm256_sub_ps(tw[c], _mm256_mul_ps(n[c], d));
+  const __m256 len = _mm256_sqrt_ps(dot3(tangent[0], tangent[1], tangent[2], tangent[0], tangent[1], tangent[2]));
+  const __m256 ok_t = _mm256_and_ps(_mm256_cmp_ps(len, _mm256_set1_ps(1e-12f), _CMP_GT_OQ),
+                                    _mm256_cmp_ps(len, inf, _CMP_LT_OQ));
+  for (int c = 0; c < 3; ++c) tangent[c] = _mm256_div_ps(tangent[c], len);
+  const __m256 sign = select(_mm256_cmp_ps(tw[3], zero, _CMP_LT_OQ), _mm256_set1_ps(-1.0f), one);
+  // cross(n, tangent) * sign
+  const __m256 bt[3] = {
+      _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(n[1], tangent[2]), _mm256_mul_ps(tangent[1], n[2])), sign),
+      _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(n[2], tangent[0]), _mm256_mul_ps(tangent[2], n[0])), sign),
+      _mm256_mul_ps(_mm256_sub_ps(_mm256_mul_ps(n[0], tangent[1]), _mm256_mul_ps(tangent[0], n[1])), sign)};
+  __m256 p[3];
+  for (int c = 0; c < 3; ++c)
+    p[c] = _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(tangent[c], tn[0]), _mm256_mul_ps(bt[c], tn[1])),
+                         _mm256_mul_ps(n[c], tn[2]));
+  const __m256 plen = _mm256_sqrt_ps(dot3(p[0], p[1], p[2], p[0], p[1], p[2]));
+  const __m256 ok = _mm256_and_ps(ok_t, _mm256_and_ps(_mm256_cmp_ps(plen, zero, _CMP_GT_OQ),
+                                                     _mm256_cmp_ps(plen, inf, _CMP_LT_OQ)));
+  for (int c = 0; c < 3; ++c) out.n[c] = select(ok, _mm256_div_ps(p[c], plen), n[c]);
+  return out;
+}
+
 }  // namespace
 
 uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
@@ -73,6 +582,7 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
   const char* const base = reinterpret_cast<const char*>(in.entries);
   const int planes = in.gouraud ? kResolveKernelPlanes + 3 : kResolveKernelPlanes;
   uint64_t redo = 0;
+  TapSharing sharing;
 
   for (int i = 0; i < in.count; i += 8) {
     const __m256i offset = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.offset + i));
@@ -176,7 +686,30 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     const __m256 inv_len = _mm256_div_ps(_mm256_set1_ps(1.0f), len);  // n *= 1.0f / len
     for (int k = 0; k < 3; ++k) n[k] = _mm256_blendv_ps(n[k], _mm256_mul_ps(n[k], inv_len), unit);
     // The face-normal fallback is the scalar code's.
-    redo |= uint64_t(covered & __mmask8(~_mm256_movemask_ps(unit))) << i;
+    const __mmask8 fallback = covered & __mmask8(~_mm256_movemask_ps(unit));
+    redo |= uint64_t(fallback) << i;
+    // Textured lanes (PrimitiveResolve::simd_textured) of the group's first
+    // textured material here; others of a second material go back.
+    __mmask8 textured = 0;
+    const PR* textured_entry = nullptr;
+    for (int j = 0; j < g.count; ++j) {
+      const PR& e = *reinterpret_cast<const PR*>(g.entry[j]);
+      if (!e.simd_textured) continue;
+      if (!textured_entry) textured_entry = &e;
+      if (e.textures == textured_entry->textures) {
+        textured |= g.lanes[j];
+      } else {
+        redo |= uint64_t(g.lanes[j]) << i;
+      }
+    }
+    textured &= __mmask8(~fallback);
+    TexturedLanes surface;
+    __m256 textured_f = zero_f;
+    if (textured != 0) {
+      surface = shadeTextured(in, g, *textured_entry, textured, a, b1, b2, solvable, f0, f1, f2, n, sharing);
+      textured_f = laneMask(textured);
+      for (int k = 0; k < 3; ++k) n[k] = _mm256_blendv_ps(n[k], surface.n[k], textured_f);
+    }
     // Back faces: n = -n (two-sided lighting), in the lanes of each entry
     // whose visibility carries the back-face bit.
     __m256 back = zero_f;
@@ -197,8 +730,13 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     }
     // ka, kd, ks, ke, shininess: the material's (PrimitiveResolve::coefficients).
     for (int k = 0; k < 13; ++k) {
-      _mm256_storeu_ps(out + (7 + k) * kResolveSegment,
-                       _mm256_and_ps(g.f(offsetof(PR, coefficients) + size_t(k) * kFloat), covered_f));
+      __m256 c = g.f(offsetof(PR, coefficients) + size_t(k) * kFloat);
+      if (textured != 0) {
+        const __m256 mapped = k < 3 ? surface.ka[k] : k < 6 ? surface.kd[k - 3] : k < 9 ? surface.ks[k - 6]
+                              : k < 12 ? surface.ke[k - 9] : surface.shininess;
+        c = _mm256_blendv_ps(c, mapped, textured_f);
+      }
+      _mm256_storeu_ps(out + (7 + k) * kResolveSegment, _mm256_and_ps(c, covered_f));
     }
     if (in.gouraud) {
       // float(bary.x) * c0 + float(bary.y) * c1 + float(bary.z) * c2

@@ -29,6 +29,8 @@ struct ResolveSegmentInput {
   double half_width = 0.0;    // FrameCamera::half_width
   double row_dir[3];          // the ray direction through (x, y) is row_dir + a right
   double right[3];
+  double row_dir_down[3];     // the ray direction through (x, y + 1) is row_dir_down + a right
+  double da = 0.0;            // one pixel step in a (ImagePlane::da)
   float eye[3], forward[3];   // for the view depth
   bool gouraud = false;       // also the three Gouraud colour planes
 };
@@ -43,5 +45,12 @@ inline constexpr int kResolveKernelPlanes = 20;
 // with in.gouraud also the Gouraud colour planes that follow them.
 // Returns the pixels (bit i: pixel i) the caller must resolve itself.
 uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage);
+
+// The kernel's texture sampler on its own (for the tests): sampleSlot at
+// `lanes` (at most 8) points, uv and derivatives per lane, into rgba[c * 8 +
+// lane], the same bits as sampleSlot. The slot must be simd (TextureSlot).
+void sampleSlotAvx512(const TextureSlot& slot, int lanes, const float* u, const float* v,
+                      const float* dudx, const float* dvdx, const float* dudy, const float* dvdy,
+                      float* rgba);
 
 }  // namespace tessera::raster

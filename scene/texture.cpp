@@ -115,6 +115,16 @@ TextureSlot makeTextureSlot(const TextureRef& ref,
   slot.texture = textures[size_t(ref.texture)].get();
   slot.sampler = ref.sampler;
   slot.texcoord = ref.texcoord;
+  const Texture& t = *slot.texture;
+  slot.simd = t.levels.size() <= size_t(TextureSlot::kSimdLevels) && t.texels.size() < (size_t(1) << 31);
+  if (slot.simd) {
+    for (size_t i = 0; i < size_t(TextureSlot::kSimdLevels); ++i) {
+      const MipLevel& l = t.levels[std::min(i, t.levels.size() - 1)];  // past the last: the last
+      slot.level_width[i] = l.width;
+      slot.level_height[i] = l.height;
+      slot.level_offset[i] = int32_t(l.offset);
+    }
+  }
   if (!ref.transform.identity()) {
     // T * R * S as KHR_texture_transform writes it (its rotation matrix is
     // [cos sin; -sin cos] acting on column vectors).

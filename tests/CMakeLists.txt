@@ -27,6 +27,7 @@ add_executable(tessera_tests
   test_shading_variants.cpp
   test_signals.cpp
   test_textures.cpp
+  test_texture_sampling_simd.cpp
   test_tile_bounds.cpp
   test_toon_kernel.cpp
   test_tonemap.cpp
@@ -59,6 +60,11 @@ endif()
 # The CLI tests run the tool itself.
 if(TARGET tessera_cli)
   add_dependencies(tessera_tests tessera_cli)
+endif()
+# The SIMD texture sampler's own entry point exists where the resolve kernel is built.
+if(TESSERA_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_property(SOURCE test_texture_sampling_simd.cpp APPEND PROPERTY
+               COMPILE_DEFINITIONS "TESSERA_TEST_HAVE_RESOLVE_AVX512=1")
 endif()
 gtest_discover_tests(tessera_tests DISCOVERY_TIMEOUT 60)
 
