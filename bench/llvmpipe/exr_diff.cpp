@@ -6,7 +6,8 @@
 // Coverage: the pixels covered (A > 0) in one file and not in the other.
 // Over the pixels covered in both: the mean and the largest absolute RGB
 // difference (of every channel), the mean of A's values for scale, and how
-// many pixels differ by more than 1e-3 and 1e-2 in some channel.
+// many pixels differ by more than 1e-3 and 1e-2 in some channel; both
+// files' values at the largest difference.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -100,6 +101,10 @@ int main(int argc, char** argv) {
               "max |A-B| %.3g at (%zu, %zu)\n",
               sum / channels, sum_a / channels, 100.0 * sum / std::max(sum_a, 1e-30), worst,
               worst_at % size_t(a->width), worst_at / size_t(a->width));
+  if (worst > 0)
+    std::printf("at the largest difference: A (%.4g, %.4g, %.4g), B (%.4g, %.4g, %.4g)\n",
+                a->rgba[0][worst_at], a->rgba[1][worst_at], a->rgba[2][worst_at],
+                b->rgba[0][worst_at], b->rgba[1][worst_at], b->rgba[2][worst_at]);
   std::printf("pixels differing by more than 1e-3: %zu (%.4f%%), more than 1e-2: %zu (%.4f%%)\n",
               over_1e3, 100.0 * double(over_1e3) / double(std::max<size_t>(both, 1)), over_1e2,
               100.0 * double(over_1e2) / double(std::max<size_t>(both, 1)));
