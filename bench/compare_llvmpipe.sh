@@ -71,6 +71,11 @@ def pairs(a, b, n, after_a=None, after_b=None):
     return ra, rb
 
 
+def stats(path):
+    with open(path) as f:
+        return json.load(f)["timings_ms"]
+
+
 def med(v):
     return statistics.median(v)
 
@@ -115,13 +120,34 @@ print("Target: Tessera >= 6x faster and <= 0.3 s: %s (%.2fx, %.3f s)" % (
     med([x[0] for x in ra])))
 print()
 
+# Where each one's time goes on the room: one more run of each with --stats.
+subprocess.run(a + ["--stats", out + "/room_tessera.json", "--quiet"], check=True,
+               stdout=subprocess.DEVNULL)
+subprocess.run(b + ["--frames", str(frames), "--stats", out + "/room_llvmpipe.json", "--quiet"],
+               check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+tt, lt = stats(out + "/room_tessera.json"), stats(out + "/room_llvmpipe.json")
+print("Where the time goes, one run of each with --stats (ms; llvmpipe with --frames %d):" % frames)
+print()
+print("| Tessera | ms | llvmpipe | ms |")
+print("| --- | --- | --- | --- |")
+left = [(k, tt[k]) for k in ("load", "gbuffer", "lighting", "post", "write", "write_exr", "write_png",
+                              "total") if k in tt]
+right = [(k, lt[k]) for k in ("load", "context", "compile", "upload", "targets", "first_gbuffer",
+                              "first_lighting", "warm_gbuffer", "warm_lighting", "readback",
+                              "write_exr", "write_png", "total")]
+for i in range(max(len(left), len(right))):
+    l = left[i] if i < len(left) else ("", None)
+    r = right[i] if i < len(right) else ("", None)
+    fmt = lambda v: "" if v is None else "%.1f" % v
+    print("| %s | %s | %s | %s |" % (l[0], fmt(l[1]), r[0], fmt(r[1])))
+print()
+
 # (b) The G-buffer pass of the sphere field.
 field = out + "/field.gltf"
 ts, ls = out + "/field_tessera.json", out + "/field_llvmpipe.json"
 a = [tessera, "render", field, "-o", out + "/field.exr", "--threads", "2", "--stats", ts, "--quiet"]
 b = [llvmpipe, field, "-o", out + "/field_llvmpipe.exr", "--frames", str(frames), "--threads", "2",
      "--stats", ls, "--quiet"]
-stats = lambda path: json.load(open(path))["timings_ms"]
 ra, rb = pairs(a, b, runs, lambda: stats(ts), lambda: stats(ls))
 tg = [x[3]["gbuffer"] for x in ra]
 lw = [y[3]["warm_gbuffer"] for y in rb]
