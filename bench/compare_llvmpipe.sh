@@ -12,7 +12,7 @@
 # The two commands of each part run in turn (A B A B ...) so that a drift
 # in the machine's speed hits both; every figure is a median, and the ratio
 # is the median of the runs' pairwise ratios. Also checks that the two
-# renderers made the same frames (tessera_exr_diff).
+# renderers made the same frames, beauty and G-buffer (tessera_exr_diff).
 #
 #   bench/compare_llvmpipe.sh [--build DIR] [--out DIR] [--runs N] [--frames N]
 #
@@ -171,11 +171,14 @@ print()
 print("Target: >= 3x: %s (%.2fx)" % ("met" if med(ratio) >= 3 else "NOT met", med(ratio)))
 print()
 
-# The same frames: Tessera's beauty against llvmpipe's.
-print("### Same frame? tessera_exr_diff Tessera llvmpipe")
+# The same frames: Tessera's beauty and G-buffer planes against llvmpipe's.
+print("### Same frame? tessera_exr_diff Tessera llvmpipe, with --aov z,normal,position,albedo")
 print()
-for name, x, y in (("room", "out/room.exr", out + "/room_llvmpipe.exr"),
-                   ("field", out + "/field.exr", out + "/field_llvmpipe.exr")):
+aov = ["--aov", "z,normal,position,albedo"]
+for name, scene in (("room", "assets/default/room.gltf"), ("field", field)):
+    x, y = out + "/" + name + "_aov.exr", out + "/" + name + "_aov_llvmpipe.exr"
+    subprocess.run([tessera, "render", scene, "-o", x, "--quiet"] + aov, check=True)
+    subprocess.run([llvmpipe, scene, "-o", y, "--quiet"] + aov, check=True, stderr=subprocess.DEVNULL)
     d = subprocess.run([exr_diff, x, y], check=True, capture_output=True, text=True).stdout
     print("%s:" % name)
     print()

@@ -164,3 +164,34 @@ Status DeferredPasses::readBeauty(const FrameTargets& targets, RgbaImage& image)
 }
 
 }  // namespace tessera::llvmpipe
+
+namespace tessera::llvmpipe {
+
+Status DeferredPasses::readGBufferAovs(const FrameTargets& targets, GBuffer& gb) {
+  const int w = targets.width(), h = targets.height();
+  const size_t n = size_t(w) * size_t(h);
+  gb.width = w;
+  gb.height = h;
+  readback_.resize(n * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  // Target 0: position + view depth, 1: normal + shininess, 3: kd + ke.g.
+  for (int target : {0, 1, 3}) {
+    glGetTextureImage(targets.colourTexture(target), 0, GL_RGBA, GL_FLOAT,
+                      GLsizei(readback_.size() * sizeof(float)), readback_.data());
+    if (Status s = glStatus("reading the G-buffer back"); !s) return s;
+    Plane3& p = target == 0 ? gb.position : target == 1 ? gb.normal : gb.kd;
+    p.resize(n, 0.0f);
+    if (target == 0) gb.view_depth.assign(n, 0.0f);
+    for (int y = 0; y < h; ++y) {
+      const float* src = &readback_[size_t(h - 1 - y) * size_t(w) * 4];
+      for (int x = 0; x < w; ++x) {
+        const size_t i = size_t(y) * size_t(w) + size_t(x);
+        p.set(i, Vec3(src[4 * x], src[4 * x + 1], src[4 * x + 2]));
+        if (target == 0) gb.view_depth[i] = src[4 * x + 3];
+      }
+    }
+  }
+  return {};
+}
+
+}  // namespace tessera::llvmpipe

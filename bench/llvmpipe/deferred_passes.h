@@ -8,6 +8,7 @@
 
 #include <tessera/error.h>
 #include <tessera/frame_camera.h>
+#include <tessera/gbuffer.h>
 #include <tessera/image.h>
 
 #include "gbuffer_targets.h"
@@ -37,6 +38,10 @@ class DeferredPasses {
   // The beauty as Tessera's RgbaImage: row 0 at the top (GL's is at the
   // bottom), A = 1 where covered, 0 with RGB 0 on the background.
   Status readBeauty(const FrameTargets& targets, RgbaImage& image);
+  // The G-buffer planes the EXR's AOVs hold (view depth, position, normal,
+  // kd), read back from the targets into Tessera's GBuffer, row 0 at the top:
+  // to compare them with Tessera's own (tessera render --aov).
+  Status readGBufferAovs(const FrameTargets& targets, GBuffer& gbuffer);
 
  private:
   struct GBufferUniforms {

@@ -7,12 +7,15 @@
 // Over the pixels covered in both: the mean and the largest absolute RGB
 // difference (of every channel), the mean of A's values for scale, and how
 // many pixels differ by more than 1e-3 and 1e-2 in some channel; both
-// files' values at the largest difference.
+// files' values at the largest difference. Then every other channel both
+// files have (the AOVs: Z, N.*, P.*, albedo.*): its mean and largest
+// absolute difference over the pixels covered in both.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <tessera/image_output.h>
@@ -24,6 +27,7 @@ namespace {
 struct Beauty {
   int width = 0, height = 0;
   std::vector<float> rgba[4];
+  std::vector<std::pair<std::string, std::vector<float>>> aovs;  // the other float channels
 };
 
 Expected<Beauty> readBeauty(const char* path) {
@@ -41,6 +45,13 @@ Expected<Beauty> readBeauty(const char* path) {
       return makeError(ErrorKind::Scene, std::string(path) + ": no float channel " + names[c]);
     b.rgba[c].resize(n);
     std::memcpy(b.rgba[c].data(), it->bytes.data(), n * 4);
+  }
+  for (const ExrChannelPixels& ch : exr->channels) {
+    if (ch.type != ExrPixelType::Float || ch.bytes.size() != n * 4) continue;
+    if (ch.name == "R" || ch.name == "G" || ch.name == "B" || ch.name == "A") continue;
+    std::vector<float> v(n);
+    std::memcpy(v.data(), ch.bytes.data(), n * 4);
+    b.aovs.emplace_back(ch.name, std::move(v));
   }
   return b;
 }
@@ -108,5 +119,22 @@ int main(int argc, char** argv) {
   std::printf("pixels differing by more than 1e-3: %zu (%.4f%%), more than 1e-2: %zu (%.4f%%)\n",
               over_1e3, 100.0 * double(over_1e3) / double(std::max<size_t>(both, 1)), over_1e2,
               100.0 * double(over_1e2) / double(std::max<size_t>(both, 1)));
+  // The AOV channels both files have (tessera render --aov, tessera_llvmpipe --aov).
+  for (const auto& [name, va] : a->aovs) {
+    auto it = std::find_if(b->aovs.begin(), b->aovs.end(), [&](const auto& c) { return c.first == name; });
+    if (it == b->aovs.end()) continue;
+    const std::vector<float>& vb = it->second;
+    double channel_sum = 0, channel_worst = 0;
+    size_t count = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (!(a->rgba[3][i] > 0.0f && b->rgba[3][i] > 0.0f)) continue;
+      const double d = std::fabs(double(va[i]) - double(vb[i]));
+      channel_sum += d;
+      channel_worst = std::max(channel_worst, d);
+      ++count;
+    }
+    std::printf("%s: mean |A-B| %.3g, max %.3g over the %zu pixels covered in both\n", name.c_str(),
+                channel_sum / double(std::max<size_t>(count, 1)), channel_worst, count);
+  }
   return 0;
 }

@@ -8,11 +8,14 @@
 // long each part took.
 //
 //   tessera_llvmpipe SCENE.gltf -o OUT.exr [--png OUT.png] [--width W] [--height H]
-//                    [--frames N] [--threads N] [--stats STATS.json] [--quiet]
+//                    [--frames N] [--threads N] [--aov z,normal,position,albedo]
+//                    [--stats STATS.json] [--quiet]
 //
 // --frames N renders N more frames after the first (nothing changes between
 // them) and reports the median, min and max of their G-buffer and lighting
 // passes: llvmpipe's warm passes, its shaders compiled and its targets touched.
+// --aov reads those G-buffer planes back into the EXR (as tessera render
+// --aov does), to compare them with Tessera's; it is left out of the timings.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -52,6 +55,7 @@ struct Options {
   std::optional<int> width, height;
   int frames = 0;   // warm frames after the first
   int threads = 2;  // LP_NUM_THREADS: the two cores Tessera is measured on
+  std::vector<Aov> aovs;  // z, normal, position, albedo: G-buffer planes into the EXR
   bool quiet = false;
 };
 
@@ -76,7 +80,8 @@ struct Timings {
 
 const char* kUsage =
     "usage: tessera_llvmpipe SCENE.gltf|SCENE.glb -o OUT.exr [--png OUT.png] [--width W]\n"
-    "                        [--height H] [--frames N] [--threads N] [--stats STATS.json] [--quiet]\n";
+    "                        [--height H] [--frames N] [--threads N] [--aov z,normal,position,albedo]\n"
+    "                        [--stats STATS.json] [--quiet]\n";
 
 int usage(const std::string& problem) {
   std::fprintf(stderr, "tessera_llvmpipe: %s\n%s", problem.c_str(), kUsage);
@@ -126,6 +131,18 @@ int parse(int argc, char** argv, Options& o) {
       if (a == "--height") o.height = *n;
       if (a == "--frames") o.frames = *n;
       if (a == "--threads") o.threads = *n;
+    } else if (a == "--aov") {
+      if (!value(v)) return usage("--aov needs a list");
+      o.aovs.clear();
+      for (size_t at = 0; at <= v.size();) {
+        const size_t comma = std::min(v.find(',', at), v.size());
+        const std::string name = v.substr(at, comma - at);
+        const std::optional<Aov> aov = parseAov(name);
+        if (!aov || *aov == Aov::LightCount)
+          return usage("unknown AOV '" + name + "' (expected z, normal, position or albedo)");
+        o.aovs.push_back(*aov);
+        at = comma + 1;
+      }
     } else if (a == "--quiet") {
       o.quiet = true;
     } else if (!a.empty() && a[0] == '-') {
@@ -237,9 +254,12 @@ int run(const Options& o) {
   if (Status s = passes->readBeauty(*targets, beauty); !s) return fail(s.error());
   t.readback = msSince(t0);
 
+  GBuffer gbuffer;  // empty unless AOVs are asked for: R, G, B, A only, as tessera render's default
+  if (!o.aovs.empty())
+    if (Status s = passes->readGBufferAovs(*targets, gbuffer); !s) return fail(s.error());
+
   t0 = Clock::now();
-  const GBuffer no_aovs;  // the EXR holds R, G, B, A only, as tessera render's default
-  if (Status s = writeFrameExr(o.exr, beauty, no_aovs, {}); !s) return fail(s.error());
+  if (Status s = writeFrameExr(o.exr, beauty, gbuffer, o.aovs); !s) return fail(s.error());
   t.write_exr = msSince(t0);
   if (!o.png.empty()) {
     t0 = Clock::now();
