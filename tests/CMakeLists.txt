@@ -8,6 +8,7 @@ add_executable(tessera_tests
   test_cli.cpp
   test_clip.cpp
   test_denormals.cpp
+  test_exr_output.cpp
   test_frames.cpp
   test_default_scene.cpp
   test_gltf_loader.cpp
@@ -15,6 +16,7 @@ add_executable(tessera_tests
   test_light_count_output.cpp
   test_light_culling.cpp
   test_light_terms.cpp
+  test_png_encoder.cpp
   test_memory_budget_cli.cpp
   test_raster_conformance.cpp
   test_raster_coverage.cpp
@@ -51,7 +53,8 @@ target_link_libraries(tessera_tests PRIVATE tessera::tessera tessera_core tesser
 target_compile_definitions(tessera_tests PRIVATE
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TESSERA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
-  $<$<TARGET_EXISTS:tessera_cli>:TESSERA_CLI_PATH="$<TARGET_FILE:tessera_cli>">)
+  $<$<TARGET_EXISTS:tessera_cli>:TESSERA_CLI_PATH="$<TARGET_FILE:tessera_cli>">
+  TESSERA_VERSION_FOR_TESTS="${PROJECT_VERSION}")
 # The frame-sequence options as parsed (issue 14), where the CLI is built.
 if(TARGET tessera_cli_options)
   target_sources(tessera_tests PRIVATE test_frames_spec.cpp)

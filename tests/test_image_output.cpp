@@ -240,7 +240,9 @@ TEST_F(ImageOutputExr, FloatChannelsRoundTripExactlyWithZipCompression) {
   for (const std::string& name : names) channels.push_back({name, planes[name].data()});
 
   const fs::path path = dir_ / "frame.exr";
-  const Status status = writeExr(path, kWidth, kHeight, channels);
+  ExrWriteOptions zip;
+  zip.compression = ExrCompression::Zip;
+  const Status status = writeExr(path, kWidth, kHeight, channels, zip);
   ASSERT_TRUE(status.ok()) << status.error().message;
 
   const ExrImage image = readExr(path);

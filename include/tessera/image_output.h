@@ -10,35 +10,113 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <tessera/error.h>
 #include <tessera/image.h>
+#include <tessera/math.h>
 
 namespace tessera {
 
-// One named float channel of width*height values, row 0 at the top.
+// OpenEXR's compressions. Lossless: none; rle (run lengths); zips and zip
+// (zlib over 1 and 16 scanlines, after a predictor); piz (wavelet + Huffman,
+// 32 scanlines). Lossy: dwaa and dwab (DCT over 32 and 256 scanlines; never
+// a default). The writers' default, kDefaultExrCompression, is the lossless
+// one that measured fastest for a whole frame (bench/results/output.md).
+enum class ExrCompression { None, Rle, Zips, Zip, Piz, Dwaa, Dwab };
+inline constexpr ExrCompression kDefaultExrCompression = ExrCompression::Rle;
+
+// none, rle, zips, zip, piz, dwaa, dwab
+std::optional<ExrCompression> parseExrCompression(std::string_view name);
+std::string_view exrCompressionName(ExrCompression compression);
+
+// How a channel is stored. Float planes written as Half are rounded to the
+// nearest half (OpenEXR's conversion); Uint only comes from files read back.
+enum class ExrPixelType { Uint, Half, Float };
+
+// The camera that made an image, as OpenEXR's standard attributes
+// (ImfStandardAttributes.h) hold it, for compositors. The matrices are in
+// Tessera's (glm's) column-vector convention, p' = M * p; the file stores
+// them as Imath's row-vector M44f (p' = p * transpose(M)).
+//   world_to_camera  world to OpenEXR camera space: left-handed, +x right,
+//                    +y up, +z the viewing direction (glTF's view space
+//                    with z negated)
+//   world_to_ndc     world to homogeneous NDC: after dividing by w, (0, 0)
+//                    is the display window's top-left corner and (1, 1) its
+//                    bottom-right; z/w is Tessera's reversed-Z depth (1 at
+//                    the near plane, 0 at the far plane or infinity)
+//   screen_window_*  the display window on the screen plane: camera-space
+//                    (x/z, y/z) for a perspective camera (z = 1 plane),
+//                    (x, y) in world units for an orthographic one
+//   pixel_aspect_ratio  a pixel's width over its height
+struct ExrCamera {
+  Mat4 world_to_camera{1.0f};
+  Mat4 world_to_ndc{1.0f};
+  Vec2 screen_window_center{0.0f};
+  float screen_window_width = 1.0f;
+  float pixel_aspect_ratio = 1.0f;
+  friend bool operator==(const ExrCamera&, const ExrCamera&) = default;
+};
+
+// Header attributes besides the windows, channels and compression. Every
+// file the writers make also holds "tessera/version" ("tessera X.Y.Z").
+struct ExrAttributes {
+  std::optional<ExrCamera> camera;  // worldToCamera, worldToNDC, screenWindow*, pixelAspectRatio
+  // String attributes, in order, e.g. {"tessera/scene", "room.gltf"}; a name
+  // given twice keeps the last value.
+  std::vector<std::pair<std::string, std::string>> strings;
+  friend bool operator==(const ExrAttributes&, const ExrAttributes&) = default;
+};
+
+// How an EXR is written.
+struct ExrWriteOptions {
+  ExrCompression compression = kDefaultExrCompression;
+  // Threads compressing the file's blocks (the frame's threads); 0: every
+  // core. OpenEXR compresses on its own pool, which the writers grow to the
+  // largest count asked for; each file keeps 2 x threads blocks in flight.
+  int threads = 0;
+  ExrAttributes attributes;
+};
+
+// One named float channel of width*height values, row 0 at the top, stored
+// as `type` (Float or Half).
 struct ImageChannel {
   std::string name;  // EXR channel name, e.g. "R", "Z", "N.X", "albedo.R"
   const float* data = nullptr;
+  ExrPixelType type = ExrPixelType::Float;
 };
 
-// Writes a ZIP-compressed float EXR. Channels are written in the given
-// order (the EXR format itself sorts them by name in the header).
+// Writes a float EXR. Channels are written in the given order (the EXR
+// format itself sorts them by name in the header).
 Status writeExr(const std::filesystem::path& path, int width, int height,
-                const std::vector<ImageChannel>& channels);
+                const std::vector<ImageChannel>& channels, const ExrWriteOptions& options = {});
 
 // The same for a part of a frame: each channel still holds the whole
 // width x height frame, only the pixels of `data_window` are stored, and the
 // file's display window is the whole frame (its data window the part). An
 // empty window, or one reaching outside the frame, is a usage error.
 Status writeExr(const std::filesystem::path& path, int width, int height,
-                const std::vector<ImageChannel>& channels, const PixelRect& data_window);
+                const std::vector<ImageChannel>& channels, const PixelRect& data_window,
+                const ExrWriteOptions& options = {});
+
+// One part of a multi-part EXR: its name (unique in the file), the frame's
+// channels and the pixels stored, as writeExr takes them.
+struct ExrPartChannels {
+  std::string name;
+  std::vector<ImageChannel> channels;
+};
+
+// Writes one multi-part EXR (scanline parts, one per entry, in order), each
+// part with the same size, data window and options (the attributes go in
+// every part's header). No parts, a name empty or given twice is a usage
+// error.
+Status writeExrParts(const std::filesystem::path& path, int width, int height,
+                     const std::vector<ExrPartChannels>& parts, const PixelRect& data_window,
+                     const ExrWriteOptions& options = {});
 
 // Reading EXRs back (tessera assemble, --skip-existing): every channel's
 // pixels exactly as stored.
-enum class ExrPixelType { Uint, Half, Float };
-
 struct ExrChannelPixels {
   std::string name;
   ExrPixelType type = ExrPixelType::Float;
@@ -51,6 +129,11 @@ struct ExrImage {
   PixelRect display_window;  // half-open, in the file's pixel coordinates
   PixelRect data_window;     // the pixels stored
   std::vector<ExrChannelPixels> channels;  // sorted by name, as EXR lists them
+  ExrCompression compression = kDefaultExrCompression;
+  // The attributes above, where the file has them (the camera only when it
+  // holds worldToCamera and worldToNDC; strings: every string attribute but
+  // the part's name and type, sorted by name).
+  ExrAttributes attributes;
 };
 
 // Reads every pixel of a scanline or tiled single-part EXR. A missing,
@@ -59,11 +142,22 @@ struct ExrImage {
 // "<file>: <problem>".
 Expected<ExrImage> readExr(const std::filesystem::path& path);
 
-// Writes `image` with its windows and channel types, ZIP compressed and in
-// increasing y like writeExr: float channels written from a frame's planes by
-// writeExr, or read back and written again, give the same file byte for byte.
-// Channel data that does not match the data window is a usage error.
-Status writeExrImage(const std::filesystem::path& path, const ExrImage& image);
+// One part of a file read by readExrParts: its name ("" for a single-part
+// file) and its pixels.
+struct ExrPart {
+  std::string name;
+  ExrImage image;
+};
+
+// Reads every part of a single- or multi-part flat EXR, errors as readExr.
+Expected<std::vector<ExrPart>> readExrParts(const std::filesystem::path& path);
+
+// Writes `image` with its windows, channel types, compression and
+// attributes, in increasing y like writeExr: float channels written from a
+// frame's planes by writeExr, or read back and written again, give the same
+// file byte for byte. Channel data that does not match the data window is a
+// usage error. `threads` as ExrWriteOptions::threads.
+Status writeExrImage(const std::filesystem::path& path, const ExrImage& image, int threads = 0);
 
 // Async-signal-safe: removes the temporary file of every output file this
 // process is writing (the writers' all-or-nothing files), for a signal
@@ -92,11 +186,31 @@ struct DisplaySettings {
   int bits = 8;                        // 8 or 16 bits per channel
 };
 
+// PNG row filters (PNG specification 9.2): none, sub, up, average, paeth,
+// or adaptive (per row the one whose bytes sum smallest as signed values,
+// libpng's heuristic).
+enum class PngFilter { None, Sub, Up, Average, Paeth, Adaptive };
+std::optional<PngFilter> parsePngFilter(std::string_view name);
+std::string_view pngFilterName(PngFilter filter);
+
+// How a PNG is encoded; the defaults are the fastest pair measured on
+// rendered frames for little size (bench/results/output.md). The pixels do
+// not depend on these, and the bytes do not depend on `threads`.
+struct PngWriteOptions {
+  // Threads converting, filtering and deflating strips of rows (the
+  // frame's threads); 0: every core.
+  int threads = 0;
+  int zlib_level = 1;              // 0 (stored) .. 9
+  PngFilter filter = PngFilter::Up;
+};
+
 // Writes an sRGB PNG (RGB, 8 or 16 bits, sRGB chunk) of linear RGB planes
 // through `display`'s transform. A bad size, a missing plane, a non-finite
-// exposure or a bit depth other than 8 or 16 is a usage error.
+// exposure, a bit depth other than 8 or 16, or options out of range is a
+// usage error.
 Status writePng(const std::filesystem::path& path, int width, int height, const float* r,
-                const float* g, const float* b, const DisplaySettings& display = {});
+                const float* g, const float* b, const DisplaySettings& display = {},
+                const PngWriteOptions& options = {});
 
 // sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
 float linearToSrgb(float linear);

@@ -1,0 +1,78 @@
+#include "output/png_filter.h"
+
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+
+namespace tessera {
+namespace {
+
+// The PNG filter type bytes.
+enum : unsigned char { kNone = 0, kSub = 1, kUp = 2, kAverage = 3, kPaeth = 4 };
+
+unsigned char paeth(int a, int b, int c) {
+  const int p = a + b - c;
+  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+  if (pa <= pb && pa <= pc) return static_cast<unsigned char>(a);
+  return static_cast<unsigned char>(pb <= pc ? b : c);
+}
+
+// One filter type over the row; the upper row of the first row is zeros.
+void apply(unsigned char type, const unsigned char* row, const unsigned char* prev,
+           std::size_t n, std::size_t bpp, unsigned char* out) {
+  out[0] = type;
+  unsigned char* d = out + 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int x = row[i];
+    const int a = i >= bpp ? row[i - bpp] : 0;
+    const int b = prev ? prev[i] : 0;
+    const int c = prev && i >= bpp ? prev[i - bpp] : 0;
+    int predicted = 0;
+    switch (type) {
+      case kSub: predicted = a; break;
+      case kUp: predicted = b; break;
+      case kAverage: predicted = (a + b) / 2; break;
+      case kPaeth: predicted = paeth(a, b, c); break;
+      default: break;
+    }
+    d[i] = static_cast<unsigned char>(x - predicted);
+  }
+}
+
+uint64_t cost(const unsigned char* filtered, std::size_t n) {
+  uint64_t sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const int v = filtered[i];
+    sum += uint64_t(v < 128 ? v : 256 - v);
+  }
+  return sum;
+}
+
+}  // namespace
+
+void filterPngRow(PngFilter filter, const unsigned char* row, const unsigned char* previous,
+                  std::size_t row_bytes, std::size_t bpp, unsigned char* out) {
+  switch (filter) {
+    case PngFilter::None: return apply(kNone, row, previous, row_bytes, bpp, out);
+    case PngFilter::Sub: return apply(kSub, row, previous, row_bytes, bpp, out);
+    case PngFilter::Up: return apply(kUp, row, previous, row_bytes, bpp, out);
+    case PngFilter::Average: return apply(kAverage, row, previous, row_bytes, bpp, out);
+    case PngFilter::Paeth: return apply(kPaeth, row, previous, row_bytes, bpp, out);
+    case PngFilter::Adaptive: break;
+  }
+  // Each type into `out` in turn; the best kept (Paeth last, so ties go to
+  // the earlier, cheaper type and only a better one is computed again).
+  uint64_t best = std::numeric_limits<uint64_t>::max();
+  unsigned char best_type = kNone;
+  for (unsigned char type = kNone; type <= kPaeth; ++type) {
+    apply(type, row, previous, row_bytes, bpp, out);
+    const uint64_t c = cost(out + 1, row_bytes);
+    if (c < best) {
+      best = c;
+      best_type = type;
+    }
+  }
+  if (best_type != kPaeth) apply(best_type, row, previous, row_bytes, bpp, out);
+}
+
+}  // namespace tessera
