@@ -89,6 +89,7 @@ struct FrameHolder {
   std::shared_ptr<tessera::Frame> frame;
   std::vector<Aov> aovs;  // asked for at render time: write_exr's default
   std::string scene_path;
+  std::string settings_text;  // the EXR header's tessera/settings, as the CLI writes it
   double load_ms = 0.0, render_ms = 0.0;
   py::dict cache;  // interleaved arrays, the G-buffer dict, the stats
 
@@ -460,6 +461,7 @@ std::shared_ptr<FrameHolder> render(const py::object& renderer_obj, const SceneR
   f->frame = std::move(target);
   f->aovs = std::move(aov_list);
   f->scene_path = scene->path;
+  f->settings_text = tessera::renderSettingsText(s, f->frame->camera.width, f->frame->camera.height);
   f->load_ms = scene->load_ms;
   f->render_ms = render_ms;
   return f;
@@ -744,7 +746,12 @@ void bindRender(py::module_& m) {
         tessera::Status s;
         {
           py::gil_scoped_release release;
-          s = tessera::writeFrameExr(path, img, f.frame->gbuffer, list, &f.frame->light_count);
+          tessera::FrameExrOptions options;  // the CLI's header: camera, scene, settings
+          options.exr.attributes.camera = tessera::exrCamera(f.frame->camera);
+          if (!f.scene_path.empty()) options.exr.attributes.strings.emplace_back("tessera/scene", f.scene_path);
+          options.exr.attributes.strings.emplace_back("tessera/settings", f.settings_text);
+          s = tessera::writeFrameExr(path, img, f.frame->gbuffer, list, &f.frame->light_count,
+                                     std::nullopt, options);
         }
         if (!s) {
           tessera::Error e = s.error();
