@@ -1,11 +1,24 @@
 #include <tessera/stats.h>
 
+#include <sys/resource.h>
+
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
 
 
 namespace tessera {
+namespace {
+
+// The process's peak resident memory so far (getrusage's ru_maxrss, KiB on
+// Linux), in MiB.
+double peakRssMb() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return double(usage.ru_maxrss) / 1024.0;
+}
+
+}  // namespace
 
 std::string statsJson(const RenderStats& s, const StageTimings& t,
                       const std::string& scene_path, const DisplayStats* display) {
@@ -31,9 +44,13 @@ std::string statsJson(const RenderStats& s, const StageTimings& t,
                      {"lighting", s.lighting_ms},
                      {"post", s.post_ms},
                      {"write", t.write},
+                     {"write_exr", t.write_exr},
+                     {"write_png", t.write_png},
+                     {"alloc", s.alloc_ms},
                      {"total", t.total}};
   j["gbuffer_detail_ms"] = {{"vertex", s.vertex_ms}, {"bin", s.bin_ms}, {"raster", s.raster_ms}};
   j["lighting_detail_ms"] = {{"culling", s.culling_ms}};
+  j["peak_rss_mb"] = peakRssMb();
   if (display) {
     j["display"] = {{"exposure", display->exposure},
                     {"exposure_mode", display->auto_exposure ? "auto" : "fixed"},
