@@ -46,7 +46,14 @@ Status assembleExrs(const AssembleOptions& options) {
   parts.reserve(options.parts.size());
   for (const std::filesystem::path& p : options.parts) {
     Expected<ExrImage> image = readExr(p);
-    if (!image) return image.error();
+    if (!image) {
+      // --exr-layout parts: say how to make parts that assemble.
+      Error e = image.error();
+      if (e.message.find("multi-part") != std::string::npos)
+        e.message += "; assemble joins single-part EXRs: render the regions with --exr-layout "
+                     "files or layers";
+      return e;
+    }
     parts.push_back(std::move(*image));
   }
 
@@ -98,9 +105,13 @@ Status assembleExrs(const AssembleOptions& options) {
                  " of the display window's " + std::to_string(area) + " pixels" + where);
   }
 
+  // The parts' compression and header attributes (camera, scene, settings):
+  // a region's are the whole frame's, so the result is the full render's file.
   ExrImage full;
   full.display_window = display;
   full.data_window = display;
+  full.compression = first.compression;
+  full.attributes = first.attributes;
   const size_t width = size_t(display.width());
   for (size_t c = 0; c < first.channels.size(); ++c) {
     ExrChannelPixels channel;

@@ -133,6 +133,18 @@ output:
                            values toward white); none clips at 1; reinhard
                            c/(1+c); aces the fitted ACES filmic curve
   --png-bits 8|16          PNG bits per channel (default 8)
+  --exr-compression none|rle|zips|zip|piz|dwaa|dwab
+                           EXR compression (default rle: the fastest lossless one
+                           measured; zip and piz make smaller files, slower;
+                           dwaa and dwab are lossy)
+  --half                   store colour (R,G,B,A, albedo) and normals as half
+                           floats; Z, P and lightcount stay 32-bit float
+  --exr-layout files|parts|layers
+                           several variants: one EXR per variant with the AOVs
+                           (files, default: OUT.<variant>.exr), one multi-part
+                           EXR with a part per variant and per AOV (parts), or
+                           one EXR with <variant>.R,G,B,A channels and the AOVs
+                           once (layers); parts and layers write OUT.exr
   --aov LIST               comma list of z,normal,position,albedo,lightcount (EXR
                            channels Z, N.X/N.Y/N.Z, P.X/P.Y/P.Z, albedo.R/G/B,
                            lightcount.Y)
@@ -271,6 +283,10 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
       o.continue_on_error = true;
       continue;
     }
+    if (a == "--half") {
+      o.exr_options.half = true;
+      continue;
+    }
     if (a.size() > 1 && a[0] == '-') {
       static const std::vector<std::string> kValued = {
           "-o", "--output", "--png", "--width", "--height", "--threads", "--tile",
@@ -278,7 +294,8 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
           "--stats", "--toon-bands", "--outline-width", "--scene", "--allow-path",
           "--memory-budget", "--culling", "--lighting-tile", "--heatmap", "--outline-depth",
           "--outline-normal", "--camera", "--fov", "--look-from", "--look-at", "--tonemap",
-          "--png-bits", "--frames", "--fps", "--time", "--stats-jsonl", "--region", "--animation"};
+          "--png-bits", "--frames", "--fps", "--time", "--stats-jsonl", "--region", "--animation",
+          "--exr-compression", "--exr-layout"};
       bool known = false;
       for (const std::string& k : kValued) known = known || k == a;
       if (!known) return usage("unknown option '" + a + "'; try 'tessera render --help'");
@@ -410,6 +427,16 @@ Expected<Parsed> parseCommandLine(const std::vector<std::string>& args) {
           return usage("unknown tone-mapping operator '" + v +
                        "' (expected none, neutral, reinhard or aces)");
         o.display.tonemap = *op;
+      } else if (a == "--exr-compression") {
+        std::optional<ExrCompression> c = parseExrCompression(v);
+        if (!c)
+          return usage("--exr-compression expects none, rle, zips, zip, piz, dwaa or dwab, got '" +
+                       v + "'");
+        o.exr_options.exr.compression = *c;
+      } else if (a == "--exr-layout") {
+        std::optional<ExrLayout> layout = parseExrLayout(v);
+        if (!layout) return usage("--exr-layout expects files, parts or layers, got '" + v + "'");
+        o.exr_layout = *layout;
       } else if (a == "--png-bits") {
         if (v != "8" && v != "16") return usage("--png-bits expects 8 or 16, got '" + v + "'");
         o.display.bits = v == "8" ? 8 : 16;

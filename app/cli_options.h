@@ -27,6 +27,10 @@ struct RenderOptions {
   DisplaySettings display;
   // --exposure auto: display.exposure comes from the frame (autoExposure).
   bool auto_exposure = false;
+  // The EXRs: --exr-compression, --half (exr.half), --exr-layout. The
+  // threads and header attributes are the frame's, set when writing.
+  FrameExrOptions exr_options;
+  ExrLayout exr_layout = ExrLayout::Files;
   int scene_index = -1;
   // --camera INDEX|NAME: one of the file's cameras (core/gltf_loader.h's
   // selectCamera); "default" sets settings.default_camera instead.

@@ -76,9 +76,13 @@ FrameOutputs frameOutputs(const tessera::cli::RenderOptions& options, const Job&
   };
   FrameOutputs out;
   const bool several = options.settings.variants.size() > 1;
+  // --exr-layout parts|layers: every variant in the one -o file.
+  const bool one_exr = options.exr_layout != tessera::ExrLayout::Files;
+  if (one_exr) out.exrs.push_back(named(options.exr));
   for (tessera::ShadingVariant v : options.settings.variants) {
     const std::string_view name = tessera::variantName(v);
-    out.exrs.push_back(several ? variantPath(named(options.exr), name) : named(options.exr));
+    if (!one_exr)
+      out.exrs.push_back(several ? variantPath(named(options.exr), name) : named(options.exr));
     if (options.png)
       out.others.push_back(several ? variantPath(named(*options.png), name) : named(*options.png));
   }
@@ -88,36 +92,49 @@ FrameOutputs frameOutputs(const tessera::cli::RenderOptions& options, const Job&
 }
 
 // --skip-existing: every output is there and every EXR reads back whole,
-// with the channels (and, where the options fix them, the windows) this run
-// would write. `why` says what is missing when an output exists but is not.
+// with the parts, channels and channel types (and, where the options fix
+// them, the windows) this run would write. `why` says what is missing when
+// an output exists but is not.
 bool outputsComplete(const tessera::cli::RenderOptions& options, const FrameOutputs& out,
                      std::string& why) {
   using namespace tessera;
   std::error_code ec;
-  const std::vector<std::string> names = frameExrChannels(options.aovs);
-  const std::set<std::string> wanted(names.begin(), names.end());
+  const std::vector<FrameExrPart> wanted =
+      frameExrParts(options.settings.variants, options.aovs, options.exr_layout,
+                    options.exr_options.half);
   for (const fs::path& p : out.exrs) {
     if (!fs::exists(p, ec)) return false;
-    Expected<ExrImage> image = readExr(p);
-    if (!image) {
-      why = image.error().message;
+    Expected<std::vector<ExrPart>> parts = readExrParts(p);
+    if (!parts) {
+      why = parts.error().message;
       return false;
     }
-    std::set<std::string> have;
-    for (const ExrChannelPixels& c : image->channels) have.insert(c.name);
-    if (have != wanted) {
-      why = p.string() + ": other channels than this render writes";
+    if (parts->size() != wanted.size()) {
+      why = p.string() + ": other parts than this render writes";
       return false;
     }
-    const RenderSettings& s = options.settings;
-    if (s.width && s.height && !(image->display_window == PixelRect{0, 0, *s.width, *s.height})) {
-      why = p.string() + ": another image size";
-      return false;
-    }
-    const PixelRect data = s.region ? *s.region : image->display_window;
-    if (!(image->data_window == data)) {
-      why = p.string() + ": another data window";
-      return false;
+    for (size_t i = 0; i < wanted.size(); ++i) {
+      const ExrPart& part = (*parts)[i];
+      const ExrImage& image = part.image;
+      std::map<std::string, ExrPixelType> have, want;
+      for (const ExrChannelPixels& c : image.channels) have[c.name] = c.type;
+      for (size_t k = 0; k < wanted[i].channels.size(); ++k)
+        want[wanted[i].channels[k]] = wanted[i].types[k];
+      if (part.name != wanted[i].name || have != want) {
+        why = p.string() + ": other channels than this render writes";
+        return false;
+      }
+      const RenderSettings& s = options.settings;
+      if (s.width && s.height &&
+          !(image.display_window == PixelRect{0, 0, *s.width, *s.height})) {
+        why = p.string() + ": another image size";
+        return false;
+      }
+      const PixelRect data = s.region ? *s.region : image.display_window;
+      if (!(image.data_window == data)) {
+        why = p.string() + ": another data window";
+        return false;
+      }
     }
   }
   for (const fs::path& p : out.others) {
@@ -328,23 +345,45 @@ int runRender(const tessera::cli::RenderOptions& options) {
       if (!options.quiet) std::fprintf(stderr, "exposure auto: %+.3f stops\n", display.exposure);
     }
 
+    // The EXRs compress and the PNGs deflate on the frame's threads; the
+    // headers say which camera, scene and settings made them.
+    FrameExrOptions exr_options = options.exr_options;
+    exr_options.exr.threads = frame->stats.threads;
+    exr_options.exr.attributes = frameExrAttributes(*frame, settings, options.scene.string());
+    PngWriteOptions png_options;
+    png_options.threads = frame->stats.threads;
+    const std::optional<PixelRect> data_window =
+        settings.region ? std::optional<PixelRect>(frame->region) : std::nullopt;
+
     t0 = Clock::now();
     Status written;
+    if (options.exr_layout != ExrLayout::Files)
+      written = writeFrameExrs(outputs.exrs.front(), *frame, options.aovs, options.exr_layout,
+                               exr_options);
+    timings.write_exr += msSince(t0);
     size_t out_index = 0;
     for (const VariantImage& vi : frame->images) {
-      const fs::path& exr = outputs.exrs[out_index];
-      written = writeFrameExr(exr, vi.image, frame->gbuffer, options.aovs, &frame->light_count,
-                              settings.region ? std::optional<PixelRect>(frame->region)
-                                              : std::nullopt);
       if (!written) break;
+      if (options.exr_layout == ExrLayout::Files) {
+        const auto t_exr = Clock::now();
+        written = writeFrameExr(outputs.exrs[out_index], vi.image, frame->gbuffer, options.aovs,
+                                &frame->light_count, data_window, exr_options);
+        timings.write_exr += msSince(t_exr);
+        if (!written) break;
+      }
       if (options.png) {
-        written = writeFramePng(outputs.others[out_index], vi.image, display);
+        const auto t_png = Clock::now();
+        written = writeFramePng(outputs.others[out_index], vi.image, display, png_options);
+        timings.write_png += msSince(t_png);
         if (!written) break;
       }
       ++out_index;
     }
-    if (written && options.heatmap)
+    if (written && options.heatmap) {
+      const auto t_png = Clock::now();
       written = writeHeatmapPng(outputs.others.back(), frame->gbuffer, frame->light_count);
+      timings.write_png += msSince(t_png);
+    }
     timings.write = msSince(t0);
     timings.total = msSince(t_frame) + timings.load;
     std::string stats_json;

@@ -8,6 +8,7 @@ add_executable(tessera_tests
   test_cli.cpp
   test_clip.cpp
   test_denormals.cpp
+  test_exr_cli.cpp
   test_exr_output.cpp
   test_frames.cpp
   test_default_scene.cpp
