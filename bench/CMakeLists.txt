@@ -29,3 +29,11 @@ target_link_libraries(tessera_bench_textures PRIVATE tessera::tessera benchmark:
                       tessera_warnings)
 target_compile_definitions(tessera_bench_textures PRIVATE
                            TESSERA_BENCH_ASSETS="${PROJECT_SOURCE_DIR}/../shared/assets")
+
+# Writing a rendered frame: EXR compressions, half, layouts; PNG filters and
+# zlib levels (bench/results/output.md).
+add_executable(tessera_bench_output bench_output.cpp)
+target_link_libraries(tessera_bench_output PRIVATE tessera::tessera benchmark::benchmark
+                      tessera_warnings)
+target_compile_definitions(tessera_bench_output PRIVATE
+  TESSERA_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/assets/default/room.gltf")
