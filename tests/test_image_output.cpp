@@ -714,6 +714,28 @@ TEST_F(ImageOutputAtomicDeathTest, WriteErrorMidFileKeepsExistingPng) {
               ::testing::ExitedWithCode(0), "");
 }
 
+// The multi-part writer and half channels (converted first, on threads):
+// the same all-or-nothing file.
+TEST_F(ImageOutputAtomicDeathTest, WriteErrorMidFileKeepsExistingMultiPartAndHalfExr) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  constexpr int kSize = 64;
+  const std::vector<float> r = noise(kSize * kSize, 6);
+  const std::vector<float> z = noise(kSize * kSize, 7);
+  const fs::path target = dir_ / "frame.exr";
+  writeBytes(target, "previous frame");
+  ExrWriteOptions none;
+  none.compression = ExrCompression::None;  // noise: nothing compresses below the limit
+  EXPECT_EXIT(runWithFileSizeLimit(dir_, target, 4096,
+                                   [&] {
+                                     return writeExrParts(
+                                         target, kSize, kSize,
+                                         {{"beauty", {{"R", r.data(), ExrPixelType::Half}}},
+                                          {"z", {{"Z", z.data()}}}},
+                                         PixelRect{0, 0, kSize, kSize}, none);
+                                   }),
+              ::testing::ExitedWithCode(0), "");
+}
+
 // Bytes that fit the stdio buffer reach the disk only in commit(): its
 // flush must report the failure (as ENOSPC would be, late) and clean up.
 TEST_F(ImageOutputAtomicDeathTest, LateWriteErrorFailsCommit) {
