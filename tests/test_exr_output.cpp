@@ -383,7 +383,9 @@ TEST_F(ExrOutput, HalfKeepsDepthPositionsAndCountsFloat) {
   const std::vector<float>& nx = read.channels.at("N.X").values;
   for (size_t i = 0; i < nx.size(); ++i) {
     const float v = f.gbuffer.normal.x[i];
-    if (std::fabs(v) >= 6.2e-5f || v == 0.0f) ASSERT_EQ(nx[i], toHalfExpected(v)) << i;
+    if (std::fabs(v) >= 6.2e-5f || v == 0.0f) {
+      ASSERT_EQ(nx[i], toHalfExpected(v)) << i;
+    }
   }
 }
 
