@@ -11,6 +11,7 @@ target_sources(tessera_scene PRIVATE
   gltf_skins.cpp
   gltf_validate.cpp
   image_decode.cpp
+  json_reader.cpp
   mesh_normals.cpp
   path_policy.cpp
   pose.cpp

@@ -13,6 +13,7 @@ add_executable(tessera_tests
   test_frames.cpp
   test_default_scene.cpp
   test_gltf_loader.cpp
+  test_json_reader.cpp
   test_image_output.cpp
   test_light_count_output.cpp
   test_light_culling.cpp
