@@ -68,7 +68,7 @@ Status SceneBuilder::convertAnimations() {
       // Indices checked by checkIndices.
       channel.node = static_cast<uint32_t>(ch.target_node);
       channel.sampler = static_cast<uint32_t>(ch.sampler);
-      const tinygltf::Node& node = model_.nodes[channel.node];
+      const NodeRecord& node = records_.nodes[channel.node];
       size_t components = channel.path == AnimationPath::Rotation ? 4 : 3;
       if (channel.path == AnimationPath::Weights) {
         components = node.mesh >= 0 ? morphTargetCount(static_cast<size_t>(node.mesh)) : 0;

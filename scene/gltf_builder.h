@@ -1,7 +1,10 @@
 // The glTF loader's inside (scene/gltf_*.cpp): the SceneBuilder that turns
-// one parsed tinygltf::Model into a Scene, and the helpers its parts share.
+// one parsed tinygltf::Model and the file's node and light records
+// (gltf_records.h) into a Scene, and the helpers its parts share.
 // One file per concern: gltf_loader.cpp (reading files, tinygltf, the
-// entry points), gltf_validate.cpp (indices, accessors, images, extensions),
+// entry points), gltf_fast_parse.cpp (nodes and lights read from the JSON
+// text), gltf_records.cpp (the same from a tinygltf::Model),
+// gltf_validate.cpp (indices, accessors, images, extensions),
 // gltf_accessors.cpp (typed reads of buffer data), gltf_materials.cpp
 // (materials and textures), gltf_nodes.cpp (hierarchy, meshes, instances),
 // gltf_lights_cameras.cpp (KHR_lights_punctual and cameras), gltf_skins.cpp
@@ -22,6 +25,7 @@
 
 #include <tessera/gltf.h>
 
+#include "scene/gltf_records.h"
 #include "scene/image_decode.h"
 #include "scene/path_policy.h"
 
@@ -90,14 +94,17 @@ enum class AccessorUse {
 // Components per element of a use (3 for Vec3Float, 2 for TexCoord, ...).
 int componentCount(AccessorUse use);
 
-// Turns one parsed tinygltf::Model into a Scene. One instance per load; it
-// holds the state of that load only.
+// Turns one parsed tinygltf::Model into a Scene; its nodes and lights come
+// from `records` (model.nodes and model.lights are not read). One instance
+// per load; it holds the state of that load only.
 class SceneBuilder {
  public:
-  SceneBuilder(std::string file, const tinygltf::Model& model, std::vector<std::string>& warnings,
-               uint64_t max_image_pixels, uint64_t& budget_left)
+  SceneBuilder(std::string file, const tinygltf::Model& model, const GltfRecords& records,
+               std::vector<std::string>& warnings, uint64_t max_image_pixels,
+               uint64_t& budget_left)
       : file_(std::move(file)),
         model_(model),
+        records_(records),
         warnings_(warnings),
         max_image_pixels_(max_image_pixels),
         budget_left_(budget_left) {}
@@ -155,6 +162,7 @@ class SceneBuilder {
 
   std::string file_;
   const tinygltf::Model& model_;
+  const GltfRecords& records_;
   std::vector<std::string>& warnings_;
   uint64_t max_image_pixels_;
   uint64_t& budget_left_;

@@ -3,27 +3,28 @@
 #include "scene/gltf_builder.h"
 
 #include <algorithm>
+#include <span>
 
 namespace tessera::gltf {
 
 std::string lightTypeName(const std::string& type) { return "\"" + type + "\""; }
 
 Status SceneBuilder::addLight(size_t node_index, const glm::dmat4& world) {
-  const tinygltf::Node& node = model_.nodes[node_index];
-  const auto ext = node.extensions.find("KHR_lights_punctual");
-  if (ext == node.extensions.end()) return {};
-  const std::string ext_path = indexed("nodes", node_index) + ".extensions.KHR_lights_punctual";
-  const Value& value = ext->second;
-  if (!value.IsObject() || !value.Has("light") || !value.Get("light").IsNumber())
-    return fail(ext_path + ".light must be a light index");
-  const double light_index = value.Get("light").GetNumberAsDouble();
+  const NodeRecord& node = records_.nodes[node_index];
+  if (node.light_ref == LightRef::None) return {};
+  // Paths are built for a message only: a file may have millions of lights.
+  auto ext_path = [&] {
+    return indexed("nodes", node_index) + ".extensions.KHR_lights_punctual";
+  };
+  if (node.light_ref != LightRef::Number) return fail(ext_path() + ".light must be a light index");
+  const double light_index = node.light;
   if (!(light_index >= 0.0) || light_index != std::floor(light_index) ||
-      light_index >= static_cast<double>(model_.lights.size()))
-    return fail(ext_path + ".light refers to light " + std::to_string(light_index) +
+      light_index >= static_cast<double>(records_.lights.size()))
+    return fail(ext_path() + ".light refers to light " + std::to_string(light_index) +
                 ", which does not exist");
   const size_t l = static_cast<size_t>(light_index);
-  const tinygltf::Light& source = model_.lights[l];
-  const std::string path = indexed("extensions.KHR_lights_punctual.lights", l);
+  const LightRecord& source = records_.lights[l];
+  auto path = [&] { return indexed("extensions.KHR_lights_punctual.lights", l); };
 
   Light light;
   light.name = source.name.empty() ? node.name : source.name;
@@ -34,36 +35,37 @@ Status SceneBuilder::addLight(size_t node_index, const glm::dmat4& world) {
   } else if (source.type == "directional") {
     light.type = LightType::Distant;
   } else {
-    warn(path + " has unknown type " + lightTypeName(source.type) + "; it is skipped");
+    warn(path() + " has unknown type " + lightTypeName(source.type) + "; it is skipped");
     return {};
   }
 
   Vec3 color(1.0f);  // tinygltf leaves `color` empty when the file omits it
-  if (!source.color.empty()) {
-    if (source.color.size() != 3 || !finiteFloat(source.color[0]) ||
-        !finiteFloat(source.color[1]) || !finiteFloat(source.color[2]))
-      return fail(path + ".color must be an array of 3 finite numbers");
-    color = Vec3(static_cast<float>(source.color[0]), static_cast<float>(source.color[1]),
-                 static_cast<float>(source.color[2]));
+  const std::span<const double> source_color = records_.of(source.color);
+  if (!source_color.empty()) {
+    if (source_color.size() != 3 || !finiteFloat(source_color[0]) ||
+        !finiteFloat(source_color[1]) || !finiteFloat(source_color[2]))
+      return fail(path() + ".color must be an array of 3 finite numbers");
+    color = Vec3(static_cast<float>(source_color[0]), static_cast<float>(source_color[1]),
+                 static_cast<float>(source_color[2]));
   }
   if (!finiteFloat(source.intensity) || source.intensity < 0.0)
-    return fail(path + ".intensity must be a finite number >= 0");
+    return fail(path() + ".intensity must be a finite number >= 0");
   light.ambient = Vec3(0.0f);
   light.diffuse = light.specular = color * static_cast<float>(source.intensity);
 
   if (light.type != LightType::Distant) {
     light.attenuation = Vec3(0.0f, 0.0f, 1.0f);  // inverse square
     if (!finiteFloat(source.range) || source.range < 0.0)
-      return fail(path + ".range must be a finite number > 0");
+      return fail(path() + ".range must be a finite number > 0");
     light.range = source.range > 0.0 ? static_cast<float>(source.range) : kInfinity;
   }
   if (light.type == LightType::Spot) {
-    const double inner = source.spot.innerConeAngle;
-    const double outer = source.spot.outerConeAngle;
+    const double inner = source.inner_cone;
+    const double outer = source.outer_cone;
     const double half_pi = 0.5 * 3.14159265358979323846;
     if (!std::isfinite(inner) || !std::isfinite(outer) || inner < 0.0 || outer < 0.0 ||
         inner > half_pi || outer > half_pi)
-      return fail(path + ".spot cone angles must be finite and in [0, pi/2]");
+      return fail(path() + ".spot cone angles must be finite and in [0, pi/2]");
     light.inner_cone = static_cast<float>(inner);
     light.outer_cone = static_cast<float>(outer);
   }
@@ -80,28 +82,36 @@ Status SceneBuilder::addLight(size_t node_index, const glm::dmat4& world) {
   }
   if (!isFinite(light.position)) return fail(indexed("nodes", node_index) + " is not finite");
 
-  const Value* phong = nullptr;
-  if (Status s = phongObject(source.extras, path, phong); !s.ok()) return s;
-  if (phong != nullptr) {
-    std::optional<Vec3> triple;
-    const std::pair<const char*, Vec3*> colours[] = {
-        {"ambient", &light.ambient}, {"diffuse", &light.diffuse}, {"specular", &light.specular}};
-    for (const auto& [key, target] : colours) {
-      if (Status s = readTriple(*phong, key, path, triple); !s.ok()) return s;
-      if (triple) *target = *triple;
-    }
-    if (Status s = readTriple(*phong, "attenuation", path, triple); !s.ok()) return s;
-    if (triple) {
-      const Vec3 abc = *triple;
+  // extras.phong, judged as phongObject, readTriple and readNumber judge a
+  // Value (gltf_records.h): the same fields override, the same errors.
+  if (source.phong >= 0) {
+    const LightPhong& phong = records_.phongs[static_cast<size_t>(source.phong)];
+    const std::string light_path = path();
+    if (phong.not_an_object) return fail(light_path + ".extras.phong must be a JSON object");
+    auto triple = [&](const char* key, const PhongTriple& field, Vec3* target) -> Status {
+      if (field.state == FieldState::Invalid)
+        return fail(light_path + ".extras.phong." + key + " must be an array of 3 finite numbers");
+      if (field.state == FieldState::Valid && target != nullptr)
+        *target = Vec3(field.value[0], field.value[1], field.value[2]);
+      return {};
+    };
+    if (Status s = triple("ambient", phong.ambient, &light.ambient); !s.ok()) return s;
+    if (Status s = triple("diffuse", phong.diffuse, &light.diffuse); !s.ok()) return s;
+    if (Status s = triple("specular", phong.specular, &light.specular); !s.ok()) return s;
+    if (Status s = triple("attenuation", phong.attenuation, nullptr); !s.ok()) return s;
+    if (phong.attenuation.state == FieldState::Valid) {
+      const Vec3 abc(phong.attenuation.value[0], phong.attenuation.value[1],
+                     phong.attenuation.value[2]);
       if (abc.x < 0.0f || abc.y < 0.0f || abc.z < 0.0f || maxComponent(abc) <= 0.0f)
-        return fail(path + ".extras.phong.attenuation must be 3 numbers >= 0, not all zero");
+        return fail(light_path + ".extras.phong.attenuation must be 3 numbers >= 0, not all zero");
       light.attenuation = abc;
     }
-    std::optional<double> exponent;
-    if (Status s = readNumber(*phong, "spotExponent", path, exponent); !s.ok()) return s;
-    if (exponent) {
-      if (*exponent < 0.0) return fail(path + ".extras.phong.spotExponent must be >= 0");
-      light.spot_exponent = static_cast<float>(*exponent);
+    if (phong.spot_exponent_state == FieldState::Invalid)
+      return fail(light_path + ".extras.phong.spotExponent must be a finite number");
+    if (phong.spot_exponent_state == FieldState::Valid) {
+      if (phong.spot_exponent < 0.0)
+        return fail(light_path + ".extras.phong.spotExponent must be >= 0");
+      light.spot_exponent = static_cast<float>(phong.spot_exponent);
     }
   }
   scene_.lights.push_back(std::move(light));
@@ -117,7 +127,7 @@ Status SceneBuilder::setCamera(size_t node_index, const glm::dmat4& world) {
 
 Status SceneBuilder::makeCamera(size_t node_index, const glm::dmat4& world,
                                 Camera& out) const {
-  const tinygltf::Node& node = model_.nodes[node_index];
+  const NodeRecord& node = records_.nodes[node_index];
   const size_t c = static_cast<size_t>(node.camera);
   const tinygltf::Camera& source = model_.cameras[c];
   const std::string path = indexed("cameras", c);

@@ -1,6 +1,9 @@
 // glTF 2.0 -> Scene, following shared SCENES.md.
 //
-// tinygltf parses the JSON and loads the buffers. Everything it leaves
+// tinygltf parses the JSON and loads the buffers, except for the nodes and
+// KHR_lights_punctual lights of a file where they dominate: those are read
+// from the text straight into compact records (gltf_fast_parse.h), with
+// tinygltf's meaning, and tinygltf parses the rest. Everything it leaves
 // unchecked (accessor and bufferView bounds, index ranges, node cycles, the
 // shapes of extras) is checked here, so bad input gives an Error naming the
 // file and the JSON path, never a crash. tinygltf's Value::Get asserts on the
@@ -15,12 +18,15 @@
 #include <bit>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <new>
 #include <sstream>
 #include <system_error>
 
 #include "core/memory_budget.h"
 #include "scene/gltf_builder.h"
+#include "scene/gltf_fast_parse.h"
+#include "scene/gltf_load_path.h"
 
 static_assert(std::endian::native == std::endian::little,
               "glTF buffers are little-endian and are read with memcpy");
@@ -175,14 +181,47 @@ bool checkImageWithoutDecoding(tinygltf::Image* image, const int index, std::str
 
 }  // namespace tessera::gltf
 
-namespace tessera {
+namespace tessera::gltf {
+namespace {
 
-using namespace gltf;
+// One run of tinygltf over a document, with its own LoadContext.
+struct TinygltfRun {
+  tinygltf::Model model;
+  std::string err, warn;
+  bool ok = false;
+  LoadContext ctx;
+};
 
-Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
-                                         const std::string& name,
-                                         const std::filesystem::path& folder,
-                                         const LoadOptions& options) {
+// A binary glTF whose JSON chunk is `json` (the BIN chunk and anything after
+// it copied from the original): what tinygltf reads on the fast path. The
+// JSON is padded with spaces so that its chunk ends where the original's
+// did modulo 4 (tinygltf complains about a misaligned end; that complaint
+// stays as it was).
+std::vector<unsigned char> binaryWithJson(const unsigned char* data, size_t size,
+                                          uint32_t json_length, const std::string& json) {
+  const size_t bin_from = 20 + size_t{json_length};
+  const size_t shrink = json_length - json.size();  // json is never longer
+  std::vector<unsigned char> out(size - shrink);
+  uint32_t length = 0;
+  std::memcpy(&length, data + 8, 4);
+  length -= static_cast<uint32_t>(shrink);
+  const uint32_t new_json_length = static_cast<uint32_t>(json.size());
+  std::memcpy(out.data(), data, 8);  // magic and version
+  std::memcpy(out.data() + 8, &length, 4);
+  std::memcpy(out.data() + 12, &new_json_length, 4);
+  std::memcpy(out.data() + 16, data + 16, 4);  // the chunk type "JSON"
+  std::memcpy(out.data() + 20, json.data(), json.size());
+  if (size > bin_from) std::memcpy(out.data() + 20 + json.size(), data + bin_from, size - bin_from);
+  return out;
+}
+
+}  // namespace
+
+Expected<LoadedScene> loadGltfFromMemoryUsing(NodeParsing parsing, const unsigned char* data,
+                                              size_t size, const std::string& name,
+                                              const std::filesystem::path& folder,
+                                              const LoadOptions& options,
+                                              FileBytes* release_after_parse) {
   const std::string& file = name;
   auto fail = [&](const std::string& problem) {
     return makeError(ErrorKind::Scene, file + ": " + problem);
@@ -205,12 +244,13 @@ Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
   if (size > UINT32_MAX) return makeError(ErrorKind::Resource, file + ": larger than 4 GiB");
 
   uint64_t json_bytes = size;
+  uint32_t json_length = 0;
   if (binary) {
     // The 12-byte header and the JSON chunk's 8-byte header (glTF 2.0 4.4).
     if (size < 20)
       return fail("truncated: " + std::to_string(size) +
                   " bytes, too short for the 20-byte binary glTF header");
-    uint32_t version = 0, length = 0, json_length = 0;
+    uint32_t version = 0, length = 0;
     std::memcpy(&version, data + 4, 4);
     std::memcpy(&length, data + 8, 4);
     std::memcpy(&json_length, data + 12, 4);
@@ -237,33 +277,80 @@ Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
   std::filesystem::path base = std::filesystem::absolute(folder.empty() ? "." : folder, ec);
   if (ec) return fail("cannot resolve the scene's folder: " + ec.message());
   const PathPolicy policy(base, options.allowed_paths);
-  LoadContext ctx;
-  ctx.file = file;
-  ctx.policy = &policy;
-  ctx.base = base.string();
-  if (ctx.base.empty() || ctx.base.back() != '/') ctx.base += '/';
-  ctx.max_file_bytes = options.max_file_bytes;
-  ctx.budget_left = budget - held;
-  ctx.max_image_pixels = options.max_image_pixels;
+  std::string base_dir = base.string();
+  if (base_dir.empty() || base_dir.back() != '/') base_dir += '/';
 
-  try {
+  // tinygltf over one document (the file, or the file with its nodes and
+  // lights taken out).
+  auto runTinygltf = [&](const unsigned char* bytes, size_t n, TinygltfRun& run) {
+    run.ctx.file = file;
+    run.ctx.policy = &policy;
+    run.ctx.base = base_dir;
+    run.ctx.max_file_bytes = options.max_file_bytes;
+    run.ctx.budget_left = budget - held;
+    run.ctx.max_image_pixels = options.max_image_pixels;
     tinygltf::TinyGLTF gltf;
-    gltf.SetImageLoader(&checkImageWithoutDecoding, &ctx);
-    gltf.SetFsCallbacks(
-        tinygltf::FsCallbacks{&fileExists, &expandFilePath, &readWholeFile, &writeWholeFile, &ctx});
-    tinygltf::Model model;
-    std::string err, warn;
-    const unsigned int length = static_cast<unsigned int>(size);
+    gltf.SetImageLoader(&checkImageWithoutDecoding, &run.ctx);
+    gltf.SetFsCallbacks(tinygltf::FsCallbacks{&fileExists, &expandFilePath, &readWholeFile,
+                                              &writeWholeFile, &run.ctx});
+    const unsigned int length = static_cast<unsigned int>(n);
     // tinygltf's base_dir is joined to URIs as text; the trailing '/' is kept
     // so that the prefix expandFilePath strips is exactly ctx.base.
-    const bool ok = binary ? gltf.LoadBinaryFromMemory(&model, &err, &warn, data, length, ctx.base)
-                           : gltf.LoadASCIIFromString(&model, &err, &warn,
-                                                      reinterpret_cast<const char*>(data), length,
-                                                      ctx.base);
+    run.ok = binary ? gltf.LoadBinaryFromMemory(&run.model, &run.err, &run.warn, bytes, length,
+                                                run.ctx.base)
+                    : gltf.LoadASCIIFromString(&run.model, &run.err, &run.warn,
+                                               reinterpret_cast<const char*>(bytes), length,
+                                               run.ctx.base);
+  };
+
+  try {
+    // The fast path (scene/gltf_fast_parse.h): nodes and lights read here,
+    // the rest by tinygltf. It copies the rest of the document (and a GLB's
+    // BIN chunk), so by default it is taken when what it reads itself is at
+    // least a quarter of what it copies: tinygltf would have held the arrays
+    // it reads at many times their size.
+    FastParse fast;
+    bool use_fast = false;
+    const char* json = reinterpret_cast<const char*>(binary ? data + 20 : data);
+    const size_t json_size = binary ? json_length : size;
+    if (parsing != NodeParsing::Generic && readNodesAndLights(json, json_size, fast)) {
+      const size_t cut = fast.cutBytes();
+      const size_t copied = json_size - cut + (binary ? size - 20 - json_size : 0);
+      use_fast = parsing == NodeParsing::Fast || cut >= copied / 4;
+    }
+    if (!use_fast) fast = FastParse{};  // what it read, if anything, is not used
+    auto run = std::make_unique<TinygltfRun>();
+    if (use_fast) {
+      try {
+        if (binary) {
+          std::string reduced = reducedText(json, json_size, fast.cuts);
+          reduced.append((json_size - reduced.size()) % 4, ' ');
+          const std::vector<unsigned char> glb = binaryWithJson(data, size, json_length, reduced);
+          runTinygltf(glb.data(), glb.size(), *run);
+        } else {
+          const std::string reduced = reducedText(json, json_size, fast.cuts);
+          runTinygltf(reinterpret_cast<const unsigned char*>(reduced.data()), reduced.size(), *run);
+        }
+      } catch (const std::exception&) {
+        run->ok = false;
+      }
+      // Whatever went wrong, tinygltf reads the whole file and says what as before.
+      if (!run->ok || run->ctx.refusal) {
+        use_fast = false;
+        fast = FastParse{};
+        run = std::make_unique<TinygltfRun>();
+      }
+    }
+    if (!use_fast) runTinygltf(data, size, *run);
+    // The file's bytes are no longer needed (tinygltf copied the buffers).
+    if (release_after_parse) release_after_parse->release();
+    tinygltf::Model& model = run->model;
+    const std::string& err = run->err;
+    const std::string& warn = run->warn;
     // Our own refusals (a path outside the folder, a size limit) say more
     // than what tinygltf makes of them.
-    if (ctx.refusal) return *ctx.refusal;
-    if (!ok) {
+    if (run->ctx.refusal) return *run->ctx.refusal;
+    if (!run->ok) {
       const std::string detail = oneLine(err.empty() ? warn : err);
       return fail(detail.empty() ? std::string("tinygltf could not parse the file") : detail);
     }
@@ -277,7 +364,15 @@ Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
     for (const std::string& line : messageLines(warn))
       loaded.warnings.push_back(file + ": " + line);
 
-    SceneBuilder builder(file, model, loaded.warnings, options.max_image_pixels, ctx.budget_left);
+    GltfRecords records = std::move(fast.records);
+    if (!fast.has_nodes) addNodeRecords(model, records);
+    if (!fast.has_lights) addLightRecords(model, records);
+    // Read through the records from here on.
+    std::vector<tinygltf::Node>().swap(model.nodes);
+    std::vector<tinygltf::Light>().swap(model.lights);
+
+    SceneBuilder builder(file, model, records, loaded.warnings, options.max_image_pixels,
+                         run->ctx.budget_left);
     if (Status s = builder.build(options, std::filesystem::path(name).stem().string(),
                                  loaded.scene);
         !s.ok())
@@ -291,13 +386,27 @@ Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
   }
 }
 
+}  // namespace tessera::gltf
+
+namespace tessera {
+
+Expected<LoadedScene> loadGltfFromMemory(const unsigned char* data, size_t size,
+                                         const std::string& name,
+                                         const std::filesystem::path& folder,
+                                         const LoadOptions& options) {
+  return gltf::loadGltfFromMemoryUsing(gltf::NodeParsing::Auto, data, size, name, folder,
+                                       options, nullptr);
+}
+
 Expected<LoadedScene> loadGltf(const std::filesystem::path& path, const LoadOptions& options) {
   const std::string file = path.string();
   const uint64_t budget = resolveMemoryBudget(options.memory_budget);
-  Expected<std::vector<unsigned char>> bytes =
-      readFileLimited(path, std::min(options.max_file_bytes, budget));
+  Expected<gltf::FileBytes> bytes =
+      gltf::readFileToHugePages(path, std::min(options.max_file_bytes, budget));
   if (!bytes) return bytes.error();
-  return loadGltfFromMemory(bytes->data(), bytes->size(), file, path.parent_path(), options);
+  // The bytes go once tinygltf is done with them, before the Scene is built.
+  return gltf::loadGltfFromMemoryUsing(gltf::NodeParsing::Auto, bytes->data.get(), bytes->size,
+                                       file, path.parent_path(), options, &*bytes);
 }
 
 }  // namespace tessera

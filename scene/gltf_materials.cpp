@@ -39,13 +39,14 @@ Status SceneBuilder::readTriple(const Value& phong, const char* key, const std::
   out.reset();
   if (!phong.Has(key)) return {};
   const Value& value = phong.Get(key);
-  const std::string field = path + ".extras.phong." + key;
-  const Error bad = fail(field + " must be an array of 3 finite numbers");
-  if (!value.IsArray() || value.ArrayLen() != 3) return bad;
+  auto bad = [&] {  // built for the error only: every light may have extras
+    return fail(path + ".extras.phong." + key + " must be an array of 3 finite numbers");
+  };
+  if (!value.IsArray() || value.ArrayLen() != 3) return bad();
   Vec3 v;
   for (int k = 0; k < 3; ++k) {
     const Value& e = value.Get(k);
-    if (!e.IsNumber() || !finiteFloat(e.GetNumberAsDouble())) return bad;
+    if (!e.IsNumber() || !finiteFloat(e.GetNumberAsDouble())) return bad();
     v[k] = static_cast<float>(e.GetNumberAsDouble());
   }
   out = v;

@@ -3,6 +3,7 @@
 #include "scene/gltf_builder.h"
 
 #include <algorithm>
+#include <span>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -12,10 +13,10 @@ namespace tessera::gltf {
 // glTF nodes must form disjoint trees. Checked once for all nodes, so the
 // traversal below can neither loop nor revisit a subtree.
 Status SceneBuilder::checkHierarchy() {
-  const size_t n = model_.nodes.size();
+  const size_t n = records_.nodes.size();
   std::vector<int> parent(n, -1);
   for (size_t i = 0; i < n; ++i) {
-    for (int child : model_.nodes[i].children) {
+    for (int child : records_.childrenOf(records_.nodes[i])) {
       if (child < 0 || static_cast<size_t>(child) >= n)
         return fail(indexed("nodes", i) + ".children refers to node " + std::to_string(child) +
                     ", which does not exist");
@@ -48,30 +49,35 @@ Status SceneBuilder::checkHierarchy() {
 }
 
 Status SceneBuilder::localMatrix(size_t node_index, glm::dmat4& out) const {
-  const tinygltf::Node& node = model_.nodes[node_index];
-  const std::string path = indexed("nodes", node_index);
-  if (!node.matrix.empty()) {
-    if (node.matrix.size() != 16) return fail(path + ".matrix must have 16 numbers");
-    out = glm::make_mat4(node.matrix.data());  // both column-major
+  const NodeRecord& node = records_.nodes[node_index];
+  // The path is built for an error only: a file may have millions of nodes.
+  auto path = [&] { return indexed("nodes", node_index); };
+  const std::span<const double> matrix = records_.of(node.matrix);
+  if (!matrix.empty()) {
+    if (matrix.size() != 16) return fail(path() + ".matrix must have 16 numbers");
+    out = glm::make_mat4(matrix.data());  // both column-major
   } else {
+    const std::span<const double> translation = records_.of(node.translation);
+    const std::span<const double> rotation = records_.of(node.rotation);
+    const std::span<const double> scale = records_.of(node.scale);
     glm::dvec3 t(0.0), s(1.0);
     glm::dquat r(1.0, 0.0, 0.0, 0.0);  // glm's constructor order is (w, x, y, z)
-    if (!node.translation.empty()) {
-      if (node.translation.size() != 3) return fail(path + ".translation must have 3 numbers");
-      t = glm::make_vec3(node.translation.data());
+    if (!translation.empty()) {
+      if (translation.size() != 3) return fail(path() + ".translation must have 3 numbers");
+      t = glm::make_vec3(translation.data());
     }
-    if (!node.rotation.empty()) {
-      if (node.rotation.size() != 4) return fail(path + ".rotation must have 4 numbers");
+    if (!rotation.empty()) {
+      if (rotation.size() != 4) return fail(path() + ".rotation must have 4 numbers");
       // glTF stores x, y, z, w.
-      r = glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
+      r = glm::dquat(rotation[3], rotation[0], rotation[1], rotation[2]);
       const double length = glm::length(r);
       if (!(length > 0.0) || !std::isfinite(length))
-        return fail(path + ".rotation is not a rotation quaternion");
+        return fail(path() + ".rotation is not a rotation quaternion");
       r /= length;  // exporters round; an unnormalized quaternion would also scale
     }
-    if (!node.scale.empty()) {
-      if (node.scale.size() != 3) return fail(path + ".scale must have 3 numbers");
-      s = glm::make_vec3(node.scale.data());
+    if (!scale.empty()) {
+      if (scale.size() != 3) return fail(path() + ".scale must have 3 numbers");
+      s = glm::make_vec3(scale.data());
     }
     glm::dmat4 m = glm::mat4_cast(r);
     m[0] *= s.x;
@@ -80,7 +86,7 @@ Status SceneBuilder::localMatrix(size_t node_index, glm::dmat4& out) const {
     m[3] = glm::dvec4(t, 1.0);
     out = m;  // T * R * S
   }
-  if (!finite(out)) return fail(path + " has a transform that is not finite");
+  if (!finite(out)) return fail(path() + " has a transform that is not finite");
   return {};
 }
 
@@ -230,11 +236,11 @@ Status SceneBuilder::instancesOf(size_t mesh_index, const glm::dmat4& world) {
 }
 
 Status SceneBuilder::visitNode(size_t node_index, const glm::dmat4& world) {
-  const tinygltf::Node& node = model_.nodes[node_index];
-  const std::string path = indexed("nodes", node_index);
+  const NodeRecord& node = records_.nodes[node_index];
+  auto path = [&] { return indexed("nodes", node_index); };
   if (node.mesh >= 0) {
     if (static_cast<size_t>(node.mesh) >= model_.meshes.size())
-      return fail(path + ".mesh refers to mesh " + std::to_string(node.mesh) +
+      return fail(path() + ".mesh refers to mesh " + std::to_string(node.mesh) +
                   ", which does not exist");
     const size_t first = scene_.instances.size();
     if (Status s = instancesOf(static_cast<size_t>(node.mesh), world); !s.ok()) return s;
@@ -243,7 +249,7 @@ Status SceneBuilder::visitNode(size_t node_index, const glm::dmat4& world) {
   }
   if (node.camera >= 0) {
     if (static_cast<size_t>(node.camera) >= model_.cameras.size())
-      return fail(path + ".camera refers to camera " + std::to_string(node.camera) +
+      return fail(path() + ".camera refers to camera " + std::to_string(node.camera) +
                   ", which does not exist");
     // The lowest node index wins, whatever the traversal order; every one
     // is kept for --camera.
@@ -282,10 +288,10 @@ Status SceneBuilder::build(const LoadOptions& options, const std::string& fallba
   if (model_.scenes.empty() && options.scene_index < 0 && model_.defaultScene < 0) {
     // glTF lets a file leave scenes out; its root nodes are then the scene.
     warn("has no scenes; drawing every root node");
-    std::vector<bool> is_child(model_.nodes.size(), false);
-    for (const tinygltf::Node& node : model_.nodes)
-      for (int child : node.children) is_child[static_cast<size_t>(child)] = true;
-    for (size_t i = 0; i < model_.nodes.size(); ++i)
+    std::vector<bool> is_child(records_.nodes.size(), false);
+    for (const NodeRecord& node : records_.nodes)
+      for (int child : records_.childrenOf(node)) is_child[static_cast<size_t>(child)] = true;
+    for (size_t i = 0; i < records_.nodes.size(); ++i)
       if (!is_child[i]) roots.push_back(static_cast<int>(i));
     scene_.name = fallback_name;
   } else {
@@ -294,7 +300,7 @@ Status SceneBuilder::build(const LoadOptions& options, const std::string& fallba
                   std::to_string(model_.scenes.size()) + " scenes)");
     const tinygltf::Scene& source = model_.scenes[static_cast<size_t>(scene_index)];
     for (int root : source.nodes) {
-      if (root < 0 || static_cast<size_t>(root) >= model_.nodes.size())
+      if (root < 0 || static_cast<size_t>(root) >= records_.nodes.size())
         return fail(scene_path + ".nodes refers to node " + std::to_string(root) +
                     ", which does not exist");
       roots.push_back(root);
@@ -311,23 +317,32 @@ Status SceneBuilder::build(const LoadOptions& options, const std::string& fallba
 
   mesh_cache_.assign(model_.meshes.size(), {});
   mode_warned_.assign(model_.meshes.size(), false);
-  node_instances_.assign(model_.nodes.size(), {});
-  node_lights_.assign(model_.nodes.size(), {});
+  node_instances_.assign(records_.nodes.size(), {});
+  node_lights_.assign(records_.nodes.size(), {});
+  // At most one light per node: the lights are stored without regrowing.
+  size_t light_nodes = 0;
+  for (const NodeRecord& node : records_.nodes) light_nodes += node.light_ref != LightRef::None;
+  scene_.lights.reserve(light_nodes);
+  adviseHugePages(scene_.lights.data(), light_nodes * sizeof(Light));
   // Depth first, children in file order; iterative so deep chains cannot
   // exhaust the stack.
+  // One root at a time: a file of many lights has as many roots.
   std::vector<std::pair<int, glm::dmat4>> stack;
-  for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.emplace_back(*it, glm::dmat4(1.0));
-  while (!stack.empty()) {
-    const auto [node_index, parent_world] = stack.back();
-    stack.pop_back();
-    const size_t n = static_cast<size_t>(node_index);
-    glm::dmat4 local;
-    if (Status s = localMatrix(n, local); !s.ok()) return s;
-    const glm::dmat4 world = parent_world * local;
-    if (!finite(world)) return fail(indexed("nodes", n) + " has a world transform that overflows");
-    if (Status s = visitNode(n, world); !s.ok()) return s;
-    const std::vector<int>& children = model_.nodes[n].children;
-    for (auto it = children.rbegin(); it != children.rend(); ++it) stack.emplace_back(*it, world);
+  for (const int root : roots) {
+    stack.emplace_back(root, glm::dmat4(1.0));
+    while (!stack.empty()) {
+      const auto [node_index, parent_world] = stack.back();
+      stack.pop_back();
+      const size_t n = static_cast<size_t>(node_index);
+      glm::dmat4 local;
+      if (Status s = localMatrix(n, local); !s.ok()) return s;
+      const glm::dmat4 world = parent_world * local;
+      if (!finite(world))
+        return fail(indexed("nodes", n) + " has a world transform that overflows");
+      if (Status s = visitNode(n, world); !s.ok()) return s;
+      const std::span<const int> children = records_.childrenOf(records_.nodes[n]);
+      for (auto it = children.rbegin(); it != children.rend(); ++it) stack.emplace_back(*it, world);
+    }
   }
   std::sort(camera_nodes_.begin(), camera_nodes_.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -335,7 +350,7 @@ Status SceneBuilder::build(const LoadOptions& options, const std::string& fallba
     Camera camera;
     if (Status s = makeCamera(static_cast<size_t>(node), world, camera); !s.ok()) return s;
     scene_.cameras.push_back(std::move(camera));
-    scene_.camera_indices.push_back(model_.nodes[static_cast<size_t>(node)].camera);
+    scene_.camera_indices.push_back(records_.nodes[static_cast<size_t>(node)].camera);
   }
   if (camera_node_ >= 0) {
     if (Status s = setCamera(static_cast<size_t>(camera_node_), camera_world_); !s.ok()) return s;

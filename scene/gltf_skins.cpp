@@ -5,6 +5,7 @@
 #include "scene/gltf_builder.h"
 
 #include <algorithm>
+#include <span>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -138,68 +139,81 @@ Status SceneBuilder::readMorphAndSkin(size_t mesh_index, size_t primitive_index,
 // matrix), parent and children, what it placed in the traversal, and its
 // bind-pose world matrix (computed as the traversal did, so equal to it).
 Status SceneBuilder::buildHierarchy(const std::vector<int>& roots) {
-  const size_t n = model_.nodes.size();
+  const size_t n = records_.nodes.size();
   std::vector<Node>& nodes = scene_.nodes;
-  nodes.assign(n, Node{});
+  // Built in place, once, in huge pages (scene/load_memory.h): 262,144
+  // nodes are 128 MB.
+  nodes.clear();
+  nodes.reserve(n);
+  adviseHugePages(nodes.data(), n * sizeof(Node));
   for (size_t i = 0; i < n; ++i) {
-    const tinygltf::Node& source = model_.nodes[i];
-    Node& node = nodes[i];
-    const std::string path = indexed("nodes", i);
+    const NodeRecord& source = records_.nodes[i];
+    Node& node = nodes.emplace_back();
+    // The path is built for an error only: a file may have millions of nodes.
+    auto path = [&] { return indexed("nodes", i); };
     node.name = source.name;
-    for (int child : source.children) {
+    for (int child : records_.childrenOf(source))
       node.children.push_back(static_cast<uint32_t>(child));  // checked by checkHierarchy
-      nodes[static_cast<size_t>(child)].parent = static_cast<int32_t>(i);
-    }
     glm::dmat4 local;
     if (Status s = localMatrix(i, local); !s.ok()) return s;  // sizes and finiteness
+    const std::span<const double> translation = records_.of(source.translation);
+    const std::span<const double> rotation = records_.of(source.rotation);
+    const std::span<const double> scale = records_.of(source.scale);
     node.has_matrix = !source.matrix.empty();
     node.matrix = local;
     if (!node.has_matrix) {
-      if (!source.translation.empty()) node.translation = glm::make_vec3(source.translation.data());
-      if (!source.rotation.empty()) {
-        const glm::dquat r(source.rotation[3], source.rotation[0], source.rotation[1],
-                           source.rotation[2]);
+      if (!translation.empty()) node.translation = glm::make_vec3(translation.data());
+      if (!rotation.empty()) {
+        const glm::dquat r(rotation[3], rotation[0], rotation[1], rotation[2]);
         node.rotation = r / glm::length(r);  // as localMatrix normalizes it
       }
-      if (!source.scale.empty()) node.scale = glm::make_vec3(source.scale.data());
+      if (!scale.empty()) node.scale = glm::make_vec3(scale.data());
     }
     node.mesh = source.mesh;
     node.skin = source.skin;
-    node.instances = node_instances_[i];
-    node.lights = node_lights_[i];
+    // Moved: each node's lists are read here for the last time.
+    node.instances = std::move(node_instances_[i]);
+    node.lights = std::move(node_lights_[i]);
     if (source.mesh >= 0) {
       const size_t targets = morphTargetCount(static_cast<size_t>(source.mesh));
       const tinygltf::Mesh& mesh = model_.meshes[static_cast<size_t>(source.mesh)];
-      const std::vector<double>& weights = !source.weights.empty() ? source.weights : mesh.weights;
-      if (!source.weights.empty() && source.weights.size() != targets)
-        return fail(path + ".weights has " + std::to_string(source.weights.size()) +
+      const std::span<const double> node_weights = records_.of(source.weights);
+      const std::span<const double> weights =
+          !node_weights.empty() ? node_weights : std::span<const double>(mesh.weights);
+      if (!node_weights.empty() && node_weights.size() != targets)
+        return fail(path() + ".weights has " + std::to_string(node_weights.size()) +
                     " weights, but " + indexed("meshes", static_cast<size_t>(source.mesh)) +
                     " has " + std::to_string(targets) + " morph targets");
       node.weights.assign(targets, 0.0f);
       if (weights.size() == targets)
         for (size_t k = 0; k < targets; ++k) {
-          if (!finiteFloat(weights[k])) return fail(path + ".weights are not finite");
+          if (!finiteFloat(weights[k])) return fail(path() + ".weights are not finite");
           node.weights[k] = static_cast<float>(weights[k]);
         }
     }
   }
+  for (size_t i = 0; i < n; ++i)
+    for (uint32_t child : nodes[i].children) nodes[child].parent = static_cast<int32_t>(i);
   for (size_t k = 0; k < camera_nodes_.size(); ++k)
     nodes[static_cast<size_t>(camera_nodes_[k].first)].camera = static_cast<int32_t>(k);
   scene_.root_nodes.clear();
   for (int root : roots) scene_.root_nodes.push_back(static_cast<uint32_t>(root));
 
   // World matrices of every tree (joints may lie outside the scene drawn).
+  // One tree at a time, roots in node order.
   std::vector<std::pair<size_t, glm::dmat4>> stack;
-  for (size_t i = n; i-- > 0;)
-    if (nodes[i].parent < 0) stack.emplace_back(i, glm::dmat4(1.0));
-  while (!stack.empty()) {
-    const auto [i, parent_world] = stack.back();
-    stack.pop_back();
-    nodes[i].world = parent_world * nodes[i].matrix;
-    if (!finite(nodes[i].world))
-      return fail(indexed("nodes", i) + " has a world transform that overflows");
-    for (auto it = nodes[i].children.rbegin(); it != nodes[i].children.rend(); ++it)
-      stack.emplace_back(*it, nodes[i].world);
+  for (size_t root = 0; root < n; ++root) {
+    if (nodes[root].parent >= 0) continue;
+    stack.emplace_back(root, glm::dmat4(1.0));
+    while (!stack.empty()) {
+      const auto [i, parent_world] = stack.back();
+      stack.pop_back();
+      nodes[i].world = parent_world * nodes[i].matrix;
+      if (!finite(nodes[i].world))
+        return fail(indexed("nodes", i) + " has a world transform that overflows");
+      for (auto it = nodes[i].children.rbegin(); it != nodes[i].children.rend(); ++it)
+        stack.emplace_back(*it, nodes[i].world);
+    }
   }
   return {};
 }

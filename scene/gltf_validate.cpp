@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <span>
 
 namespace tessera::gltf {
 
@@ -117,37 +119,42 @@ Status SceneBuilder::checkIndices() const {
                        indexed("images", i) + ".bufferView", "bufferView");
         !s)
       return s;
-  const size_t nodes = model_.nodes.size();
+  // Nodes scale with the light count: their paths are built for an error only.
+  auto exists = [](int index, size_t size, bool required) {
+    return (index == -1 && !required) || (index >= 0 && static_cast<size_t>(index) < size);
+  };
+  const size_t nodes = records_.nodes.size();
   for (size_t i = 0; i < nodes; ++i) {
-    const tinygltf::Node& node = model_.nodes[i];
-    const std::string path = indexed("nodes", i);
-    if (Status s = ref(node.mesh, model_.meshes.size(), path + ".mesh", "mesh"); !s) return s;
-    if (Status s = ref(node.camera, model_.cameras.size(), path + ".camera", "camera"); !s)
-      return s;
-    if (Status s = ref(node.skin, model_.skins.size(), path + ".skin", "skin"); !s) return s;
-    for (size_t c = 0; c < node.children.size(); ++c)
-      if (Status s = ref(node.children[c], nodes, path + indexed(".children", c), "node", true); !s)
-        return s;
-    const auto ext = node.extensions.find("KHR_lights_punctual");
-    if (ext != node.extensions.end()) {
-      const Value& value = ext->second;
-      const std::string ext_path = path + ".extensions.KHR_lights_punctual.light";
-      if (!value.IsObject() || !value.Has("light") || !value.Get("light").IsNumber())
-        return fail(ext_path + " must be a light index");
-      const double light = value.Get("light").GetNumberAsDouble();
+    const NodeRecord& node = records_.nodes[i];
+    if (!exists(node.mesh, model_.meshes.size(), false))
+      return ref(node.mesh, model_.meshes.size(), indexed("nodes", i) + ".mesh", "mesh");
+    if (!exists(node.camera, model_.cameras.size(), false))
+      return ref(node.camera, model_.cameras.size(), indexed("nodes", i) + ".camera", "camera");
+    if (!exists(node.skin, model_.skins.size(), false))
+      return ref(node.skin, model_.skins.size(), indexed("nodes", i) + ".skin", "skin");
+    const std::span<const int> children = records_.childrenOf(node);
+    for (size_t c = 0; c < children.size(); ++c)
+      if (!exists(children[c], nodes, true))
+        return ref(children[c], nodes, indexed("nodes", i) + indexed(".children", c), "node",
+                   true);
+    if (node.light_ref != LightRef::None) {
+      const double light = node.light;
+      if (node.light_ref != LightRef::Number)
+        return fail(indexed("nodes", i) + ".extensions.KHR_lights_punctual.light" +
+                    " must be a light index");
       if (!(light >= 0.0) || light != std::floor(light) ||
-          light >= static_cast<double>(model_.lights.size()))
-        return fail(ext_path + " refers to light " + std::to_string(light) +
+          light >= static_cast<double>(records_.lights.size()))
+        return fail(indexed("nodes", i) + ".extensions.KHR_lights_punctual.light" +
+                    " refers to light " + std::to_string(light) +
                     ", which does not exist (the file has " +
-                    std::to_string(model_.lights.size()) + ")");
+                    std::to_string(records_.lights.size()) + ")");
     }
   }
   for (size_t i = 0; i < model_.scenes.size(); ++i)
     for (size_t k = 0; k < model_.scenes[i].nodes.size(); ++k)
-      if (Status s = ref(model_.scenes[i].nodes[k], nodes,
-                         indexed("scenes", i) + indexed(".nodes", k), "node", true);
-          !s)
-        return s;
+      if (!exists(model_.scenes[i].nodes[k], nodes, true))
+        return ref(model_.scenes[i].nodes[k], nodes, indexed("scenes", i) + indexed(".nodes", k),
+                   "node", true);
   if (model_.defaultScene >= 0 && static_cast<size_t>(model_.defaultScene) >= model_.scenes.size())
     return fail("scene refers to scene " + std::to_string(model_.defaultScene) +
                 ", which does not exist (the file has " + std::to_string(model_.scenes.size()) +
