@@ -37,3 +37,11 @@ target_link_libraries(tessera_bench_output PRIVATE tessera::tessera benchmark::b
                       tessera_warnings)
 target_compile_definitions(tessera_bench_output PRIVATE
   TESSERA_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/assets/default/room.gltf")
+
+# The load benchmark's inputs: the many-light field written as glTF
+# (bench/results/load.md), and the load benchmark itself.
+add_executable(tessera_many_lights_gltf many_lights_gltf.cpp)
+target_link_libraries(tessera_many_lights_gltf PRIVATE tessera::tessera tessera_warnings)
+add_executable(tessera_bench_load bench_load.cpp)
+target_link_libraries(tessera_bench_load PRIVATE tessera::tessera benchmark::benchmark
+                      tessera_warnings)
