@@ -5,6 +5,7 @@
 #include <cstring>
 #include <memory>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include "core/check.h"
@@ -13,6 +14,7 @@
 #include "lighting/light_soa.h"
 #include "lighting/shade_point.h"
 #include "lighting/tile_bounds.h"
+#include "lighting/tile_rows.h"
 
 namespace tessera {
 namespace {
@@ -51,6 +53,8 @@ struct TileScratch {
     int slot, length;
   };
   Run runs[kMaxTilePixels];
+  // One image row of the tile as it is written: R, G, B, A, light count.
+  alignas(64) float row[5][kMaxTileSide];
 };
 
 // The calling thread's scratch, kept for the thread's life: allocated per
@@ -76,33 +80,108 @@ inline void copyRun(const Plane<float>& plane, size_t p, int length, float* dst)
   copyFloats(dst, plane.data() + p, length);
 }
 
+// The float planes the shading step gathers (visibility aside), in the
+// order of TileShadingInput and TileMaterial.
+constexpr int kGatheredPlanes = 19;
+void gatheredPlanes(const GBuffer& gb, const float* (&planes)[kGatheredPlanes]) {
+  int k = 0;
+  for (const Plane3* p : {&gb.position, &gb.normal, &gb.ka, &gb.kd, &gb.ks, &gb.ke}) {
+    planes[k++] = p->x.data();
+    planes[k++] = p->y.data();
+    planes[k++] = p->z.data();
+  }
+  planes[k] = gb.shininess.data();
+}
+
+// The shading step walks the image in bands of this many rows: each
+// plane's band (30 KB at 1080p) is touched front to back, then the band's
+// part of every tile in the row of tiles is shaded with the tile's list.
+// Twenty planes' bands, 600 KB, stay in L2 until their tiles read them.
+constexpr int kBandRows = 4;
+
+struct TileRect {
+  int x0, y0, x1, y1;
+};
+TileRect tileRect(const LightingTileGrid& grid, int tile) {
+  const int x0 = (tile % grid.tiles_x) * grid.tile, y0 = (tile / grid.tiles_x) * grid.tile;
+  return TileRect{x0, y0, std::min(grid.width, x0 + grid.tile),
+                  std::min(grid.height, y0 + grid.tile)};
+}
+
+// Touches every line of rows [y0, y1) of the planes the shading step reads,
+// each plane's band front to back. Returns a value that depends on them.
+uint32_t touchBand(const GBuffer& gb, const float* const (&planes)[kGatheredPlanes], int y0,
+                   int y1) {
+  const size_t p = gb.index(0, y0), bytes = size_t(y1 - y0) * size_t(gb.width) * sizeof(float);
+  uint32_t sum = touchLines(gb.visibility.data() + p, bytes);
+  for (const float* plane : planes) sum += touchLines(plane + p, bytes);
+  return sum;
+}
+
+// Writes the tile's image rows (and light-count rows): the covered pixels'
+// colours, A = 1 and the list length; transparent black and 0 elsewhere.
+void writeTile(const GBuffer& gb, const TileRect& t, TileScratch& s, int run_count, size_t count,
+               RgbaImage& out, Plane<float>* light_count) {
+  const int w = t.x1 - t.x0;
+  float* const planes[5] = {out.r.data(), out.g.data(), out.b.data(), out.a.data(),
+                            light_count ? light_count->data() : nullptr};
+  const int channels = light_count ? 5 : 4;
+  const float* const colour[3] = {s.colour.r, s.colour.g, s.colour.b};
+  float (&row)[5][kMaxTileSide] = s.row;
+  int r = 0;
+  for (int y = t.y0; y < t.y1; ++y) {
+    const size_t p = gb.index(t.x0, y);
+    if (r < run_count && s.runs[r].image == p && s.runs[r].length == w) {
+      // A fully covered row (the common case): its colours are in place.
+      const int slot = s.runs[r++].slot;
+      for (int c = 0; c < 3; ++c) storeRowStreaming(planes[c] + p, colour[c] + slot, w);
+      std::fill_n(row[3], w, 1.0f);
+      storeRowStreaming(planes[3] + p, row[3], w);
+      if (light_count) {
+        std::fill_n(row[4], w, float(count));
+        storeRowStreaming(planes[4] + p, row[4], w);
+      }
+      continue;
+    }
+    for (int c = 0; c < channels; ++c) std::fill_n(row[c], w, 0.0f);
+    for (; r < run_count && s.runs[r].image < p + size_t(w); ++r) {
+      const TileScratch::Run& run = s.runs[r];
+      const int x = int(run.image - p);
+      for (int c = 0; c < 3; ++c) copyFloats(row[c] + x, colour[c] + run.slot, run.length);
+      std::fill_n(row[3] + x, run.length, 1.0f);
+      std::fill_n(row[4] + x, run.length, float(count));
+    }
+    for (int c = 0; c < channels; ++c) storeRowStreaming(planes[c] + p, row[c], w);
+  }
+}
+
 // Shades one tile with the SIMD kernels and writes every pixel of it
 // (background: transparent black, no lights). Returns the covered pixels.
 uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const LightSet& lights,
                        const LightSoA& soa, const ShadingSettings& settings, bool toon,
-                       const LightingOptions& options, int x0, int y0, int x1, int y1,
-                       const uint32_t* ids, size_t count, TileScratch& s, RgbaImage& out,
+                       const LightingOptions& options, const TileRect& t, const uint32_t* ids,
+                       size_t count, TileScratch& s, RgbaImage& out,
                        Plane<float>* light_count) {
   int n = 0, run_count = 0;
-  for (int y = y0; y < y1; ++y) {
+  for (int y = t.y0; y < t.y1; ++y) {
     const size_t row = gb.index(0, y);
     const uint32_t* const vis = gb.visibility.data() + row;
-    for (int x = x0; x < x1;) {
+    for (int x = t.x0; x < t.x1;) {
       if (!isCovered(vis[x])) {
-        const size_t p = row + size_t(x);
-        out.r[p] = out.g[p] = out.b[p] = out.a[p] = 0.0f;
-        if (light_count) (*light_count)[p] = 0.0f;
         ++x;
         continue;
       }
       int end = x + 1;
-      while (end < x1 && isCovered(vis[end])) ++end;
+      while (end < t.x1 && isCovered(vis[end])) ++end;
       s.runs[run_count++] = TileScratch::Run{row + size_t(x), n, end - x};
       n += end - x;
       x = end;
     }
   }
-  if (n == 0) return 0;
+  if (n == 0) {
+    writeTile(gb, t, s, 0, count, out, light_count);
+    return 0;
+  }
 
   // Gather the covered pixels, padded to a whole number of widest vectors.
   const float alpha_scale =
@@ -133,7 +212,6 @@ uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const Light
     copyRun(gb.ke.z, p, len, m.ke_b + k);
     const float* const shininess = gb.shininess.data() + p;
     for (int i = 0; i < len; ++i) in.alpha[k + i] = alpha_scale * shininess[i];
-    if (light_count) std::fill_n(light_count->data() + p, len, float(count));
   }
   const int padded = (n + kTileBlock - 1) / kTileBlock * kTileBlock;
   for (int i = n; i < padded; ++i) {  // inert lanes: finite values, results unused
@@ -159,14 +237,7 @@ uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const Light
   shadeTileKernel(options.isa, ko, in, soa, ids, count, s.out);
   const float ambient[3] = {lights.ambient.x, lights.ambient.y, lights.ambient.z};
   composeTile(options.isa, ambient, m, s.out, padded, s.colour);
-
-  for (int r = 0; r < run_count; ++r) {
-    const TileScratch::Run& run = s.runs[r];
-    copyFloats(out.r.data() + run.image, s.colour.r + run.slot, run.length);
-    copyFloats(out.g.data() + run.image, s.colour.g + run.slot, run.length);
-    copyFloats(out.b.data() + run.image, s.colour.b + run.slot, run.length);
-    std::fill_n(out.a.data() + run.image, run.length, 1.0f);
-  }
+  writeTile(gb, t, s, run_count, count, out, light_count);
   return uint64_t(n);
 }
 
@@ -215,43 +286,70 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
 
   Stopwatch t0;
   std::atomic<uint64_t> evaluations{0}, covered{0};
-  tbb::parallel_for(0, grid.count(), [&](int tile) {
-    if (cancel && cancel->load(std::memory_order_relaxed)) return;
-    const int x0 = (tile % grid.tiles_x) * grid.tile, y0 = (tile / grid.tiles_x) * grid.tile;
-    const int x1 = std::min(gb.width, x0 + grid.tile), y1 = std::min(gb.height, y0 + grid.tile);
-    const uint32_t* ids = lists.begin(tile);
-    const size_t count = lists.count(tile);
-    if (options.path == LightingPath::Simd) {
+  if (options.path == LightingPath::Simd) {
+    const float* planes[kGatheredPlanes];
+    gatheredPlanes(gb, planes);
+    // One task per row of tiles, walked band by band: a band's lines are
+    // touched (loaded in memory order), then its part of every tile shaded.
+    // (Touching the next band while shading this one measured the same.)
+    std::atomic<uint32_t> touched{0};
+    tbb::parallel_for(0, grid.tiles_y, [&](int ty) {
       const ScopedFlushDenormals no_denormals;  // core/denormals.h: 2x in the kernel
-      const uint64_t tile_covered =
-          shadeTileSimd(gb, camera, lights, soa, settings, toon, options, x0, y0, x1, y1, ids,
-                        count, tileScratch(), out, light_count);
-      covered += tile_covered;
-      evaluations += tile_covered * count;
-      return;
-    }
-    uint64_t tile_covered = 0;  // the exact scalar paths, pixel by pixel
-    for (int y = y0; y < y1; ++y) {
-      for (int x = x0; x < x1; ++x) {
-        const size_t p = gb.index(x, y);
-        if (!isCovered(gb.visibility[p])) {  // background: transparent black, no lights
-          out.r[p] = out.g[p] = out.b[p] = out.a[p] = 0.0f;
-          if (light_count) (*light_count)[p] = 0.0f;
-          continue;
-        }
-        ++tile_covered;
-        if (light_count) (*light_count)[p] = float(count);
-        if (toon) {
-          writePixel(out, p,
-                     shadePointToon(surfaceAt(gb, camera, p), lights, ids, count, settings));
-        } else {
-          writePixel(out, p, shadePoint(surfaceAt(gb, camera, p), lights, ids, count, settings));
+      TileScratch& scratch = tileScratch();
+      uint64_t row_covered = 0, row_evaluations = 0;
+      uint32_t sum = 0;
+      const int y0 = ty * grid.tile, y1 = std::min(gb.height, y0 + grid.tile);
+      for (int band = y0; band < y1; band += kBandRows) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) break;
+        const int band_end = std::min(y1, band + kBandRows);
+        sum += touchBand(gb, planes, band, band_end);
+        for (int tx = 0; tx < grid.tiles_x; ++tx) {
+          const int tile = ty * grid.tiles_x + tx;
+          const int x0 = tx * grid.tile;
+          const TileRect t{x0, band, std::min(gb.width, x0 + grid.tile), band_end};
+          const size_t count = lists.count(tile);
+          const uint64_t band_covered =
+              shadeTileSimd(gb, camera, lights, soa, settings, toon, options, t,
+                            lists.begin(tile), count, scratch, out, light_count);
+          row_covered += band_covered;
+          row_evaluations += band_covered * count;
         }
       }
-    }
-    covered += tile_covered;
-    evaluations += tile_covered * count;
-  });
+      streamFence();  // the image's streaming stores, before the task ends
+      touched.fetch_add(sum, std::memory_order_relaxed);  // keeps the touching loads
+      covered += row_covered;
+      evaluations += row_evaluations;
+    });
+  } else {
+    tbb::parallel_for(0, grid.count(), [&](int tile) {
+      if (cancel && cancel->load(std::memory_order_relaxed)) return;
+      const TileRect t = tileRect(grid, tile);
+      const uint32_t* ids = lists.begin(tile);
+      const size_t count = lists.count(tile);
+      uint64_t tile_covered = 0;  // the exact scalar paths, pixel by pixel
+      for (int y = t.y0; y < t.y1; ++y) {
+        for (int x = t.x0; x < t.x1; ++x) {
+          const size_t p = gb.index(x, y);
+          if (!isCovered(gb.visibility[p])) {  // background: transparent black, no lights
+            out.r[p] = out.g[p] = out.b[p] = out.a[p] = 0.0f;
+            if (light_count) (*light_count)[p] = 0.0f;
+            continue;
+          }
+          ++tile_covered;
+          if (light_count) (*light_count)[p] = float(count);
+          if (toon) {
+            writePixel(out, p,
+                       shadePointToon(surfaceAt(gb, camera, p), lights, ids, count, settings));
+          } else {
+            writePixel(out, p,
+                       shadePoint(surfaceAt(gb, camera, p), lights, ids, count, settings));
+          }
+        }
+      }
+      covered += tile_covered;
+      evaluations += tile_covered * count;
+    });
+  }
   stats.shade_ms = t0.ms();
   stats.light_pixel_evaluations = evaluations.load();
   stats.covered_pixels = covered.load();

@@ -21,35 +21,43 @@
 
 namespace tessera {
 
-inline constexpr int kMaxTilePixels = 32 * 32;
+inline constexpr int kMaxTileSide = 32;  // LightingOptions::tile_size is 4..32
+inline constexpr int kMaxTilePixels = kMaxTileSide * kMaxTileSide;
 inline constexpr int kTileBlock = 32;
+// Floats per scratch array: room for the largest tile, plus a quarter so
+// that consecutive arrays start a quarter of 4 KiB apart in the L1 sets. At
+// exactly 4 KiB apart, the ~30 arrays a 16x16 tile uses (each its first
+// 1 KiB) all fell into the same 16 of the L1's 64 sets: more lines than it
+// has ways, evicting each other between the gather, the kernel and the
+// compose.
+inline constexpr int kTileArray = kMaxTilePixels + kMaxTilePixels / 4;
 
 struct alignas(64) TileShadingInput {
   // Pixels used, padded with inert pixels up to a multiple of kTileBlock,
   // the most pixels one kernel step shades (2 vectors of 16 lanes).
   int count = 0;
-  alignas(64) float px[kMaxTilePixels], py[kMaxTilePixels], pz[kMaxTilePixels];
-  alignas(64) float nx[kMaxTilePixels], ny[kMaxTilePixels], nz[kMaxTilePixels];
-  alignas(64) float vx[kMaxTilePixels], vy[kMaxTilePixels], vz[kMaxTilePixels];
-  alignas(64) float alpha[kMaxTilePixels];  // specular exponent (Blinn: k * shininess)
+  alignas(64) float px[kTileArray], py[kTileArray], pz[kTileArray];
+  alignas(64) float nx[kTileArray], ny[kTileArray], nz[kTileArray];
+  alignas(64) float vx[kTileArray], vy[kTileArray], vz[kTileArray];
+  alignas(64) float alpha[kTileArray];  // specular exponent (Blinn: k * shininess)
 };
 
 struct alignas(64) TileShadingOutput {
-  alignas(64) float d_r[kMaxTilePixels], d_g[kMaxTilePixels], d_b[kMaxTilePixels];
-  alignas(64) float s_r[kMaxTilePixels], s_g[kMaxTilePixels], s_b[kMaxTilePixels];
-  alignas(64) float a_r[kMaxTilePixels], a_g[kMaxTilePixels], a_b[kMaxTilePixels];
+  alignas(64) float d_r[kTileArray], d_g[kTileArray], d_b[kTileArray];
+  alignas(64) float s_r[kTileArray], s_g[kTileArray], s_b[kTileArray];
+  alignas(64) float a_r[kTileArray], a_g[kTileArray], a_b[kTileArray];
 };
 
 // A tile's material coefficients (gathered like TileShadingInput) and the
 // colour composed from them, for the same pixels.
 struct alignas(64) TileMaterial {
-  alignas(64) float ka_r[kMaxTilePixels], ka_g[kMaxTilePixels], ka_b[kMaxTilePixels];
-  alignas(64) float kd_r[kMaxTilePixels], kd_g[kMaxTilePixels], kd_b[kMaxTilePixels];
-  alignas(64) float ks_r[kMaxTilePixels], ks_g[kMaxTilePixels], ks_b[kMaxTilePixels];
-  alignas(64) float ke_r[kMaxTilePixels], ke_g[kMaxTilePixels], ke_b[kMaxTilePixels];
+  alignas(64) float ka_r[kTileArray], ka_g[kTileArray], ka_b[kTileArray];
+  alignas(64) float kd_r[kTileArray], kd_g[kTileArray], kd_b[kTileArray];
+  alignas(64) float ks_r[kTileArray], ks_g[kTileArray], ks_b[kTileArray];
+  alignas(64) float ke_r[kTileArray], ke_g[kTileArray], ke_b[kTileArray];
 };
 struct alignas(64) TileColour {
-  alignas(64) float r[kMaxTilePixels], g[kMaxTilePixels], b[kMaxTilePixels];
+  alignas(64) float r[kTileArray], g[kTileArray], b[kTileArray];
 };
 
 // What the kernels see of a LightSoA: a raw pointer (they are compiled with
