@@ -127,6 +127,21 @@ TEST(GltfFastPath, DefaultScenesLoadTheSameBothWays) {
   }
 }
 
+// The fuzzers' seed corpus (tests/fuzz/corpus): valid and broken files.
+TEST(GltfFastPath, FuzzSeedCorpusLoadsTheSameBothWays) {
+  const fs::path corpus = fs::path(TESSERA_SOURCE_DIR) / "tests" / "fuzz" / "corpus";
+  int files = 0;
+  for (const char* kind : {"gltf", "glb"}) {
+    for (const auto& entry : fs::directory_iterator(corpus / kind)) {
+      SCOPED_TRACE(entry.path().string());
+      expectSameLoad(readBytes(entry.path()), std::string("fuzz.") + kind,
+                     fs::temp_directory_path());
+      ++files;
+    }
+  }
+  EXPECT_GE(files, 20);
+}
+
 // ---- Random documents of many nodes and lights ----
 
 // Writes glTF JSON with the variety the two paths must agree on: numbers
@@ -541,6 +556,106 @@ TEST(GltfFastPath, MalformedArraysKeepTheParsersMessages) {
   std::string late = withArrays("[{}]", "[" + std::string(kPoint) + "]");
   late.insert(late.size() - 1, ", \"x\": tru");
   expectError(late, "parse error");
+}
+
+// A document with one triangle mesh (used by two meshes) and the given node
+// and light arrays.
+std::string withMesh(const std::string& nodes, const std::string& lights) {
+  const std::vector<float> positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  std::vector<uint8_t> bin(positions.size() * 4);
+  std::memcpy(bin.data(), positions.data(), bin.size());
+  return R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
+    "buffers": [{"byteLength": 36, "uri": "data:application/octet-stream;base64,)" +
+         base64(bin) + R"("}],
+    "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3"}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]},
+               {"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "nodes": )" +
+         nodes + R"(, "extensions": {"KHR_lights_punctual": {"lights": )" + lights + "}}}";
+}
+
+// One value at a time where nlohmann's integers, tinygltf's int
+// conversions (wrapping to 32 bits), its dropping of nulls and empty
+// containers from Values and its partly numeric arrays decide the outcome:
+// each document loads, or fails, the same both ways.
+TEST(GltfFastPath, EdgeValuesLoadTheSameBothWays) {
+  const std::string two_lights = R"([{"type": "point"}, {"type": "spot", "spot": {}}])";
+  auto lightNode = [](const std::string& index) {
+    return R"([{"children": [1]}, {"extensions": {"KHR_lights_punctual": {"light": )" + index +
+           "}}}]";
+  };
+  auto light = [](const std::string& members) { return "[{" + members + "}]"; };
+  std::vector<std::string> docs;
+  for (const char* index : {"0", "1", "0.0", "-0", "1e0", "4294967296", "4294967297", "-4294967295",
+                            "4294967296.0", "9223372036854775808", "18446744073709551617",
+                            "18446744073709551616", "null", "[]", "[1]", "true", "\"1\""})
+    docs.push_back(withMesh(lightNode(index), two_lights));
+  for (const char* value : {"0", "1", "0.0", "4294967296", "4294967297", "-4294967295", "\"0\"",
+                            "true", "null", "1e0"}) {
+    const std::string v = value;
+    docs.push_back(withMesh("[{\"mesh\": " + v + "}]", "[]"));
+    docs.push_back(withMesh("[{\"camera\": " + v + "}]", "[]"));
+    docs.push_back(withMesh("[{\"skin\": " + v + "}]", "[]"));
+    docs.push_back(withMesh("[{\"children\": [" + v + "]}, {}]", "[]"));
+  }
+  for (const char* array :
+       {"[1, -0, 3]", "[1e-400, 0, -1e-400]", "[18446744073709551615, 0, 0]", "[1, null, 2]",
+        "[1, 2, 3, \"x\"]", "[1, \"x\", 2, 3]", "[]", "[[], 1, 2]", "\"1 2 3\"", "{}"}) {
+    const std::string a = array;
+    docs.push_back(withMesh("[{\"translation\": " + a + "}]", "[]"));
+    docs.push_back(withMesh("[{\"scale\": " + a + "}]", "[]"));
+    docs.push_back(withMesh("[{\"rotation\": " + a + "}]", "[]"));
+    docs.push_back(withMesh("[{\"matrix\": " + a + ", \"translation\": [1, 2, 3]}]", "[]"));
+    docs.push_back(withMesh("[{\"mesh\": 0, \"weights\": " + a + "}]", "[]"));
+    docs.push_back(withMesh(lightNode("0"), light("\"type\": \"point\", \"color\": " + a)));
+  }
+  docs.push_back(withMesh(
+      R"([{"matrix": [2,0,0,0, 0,2,0,0, 0,0,2,0, 1,2,3,1], "translation": [9, 9, 9]}])", "[]"));
+  for (const char* number :
+       {"1", "0.5", "3000000000", "4294967297", "-0", "\"1\"", "null", "[]", "[2]", "1e-400"}) {
+    const std::string n = number;
+    for (const char* field : {"intensity", "range"})
+      docs.push_back(withMesh(lightNode("0"),
+                              light("\"type\": \"point\", \"" + std::string(field) + "\": " + n)));
+    for (const char* field : {"innerConeAngle", "outerConeAngle"})
+      docs.push_back(withMesh(lightNode("0"), light("\"type\": \"spot\", \"spot\": {\"" +
+                                                    std::string(field) + "\": " + n + "}")));
+    docs.push_back(withMesh(
+        lightNode("0"),
+        light(R"("type": "spot", "spot": {}, "extras": {"phong": {"spotExponent": )" + n + "}}")));
+  }
+  for (const char* triple :
+       {"[1, 1, 1]", "[1.0, 4294967296, 0]", "[3000000000, 1, 1]", "[4294967297, 0, 0]",
+        "[1, null, 2, 3]", "[[], 1, 2, 3]", "[{}, 1, 2, 3]", "[[0], 1, 2, 3]", "[1, 2]", "[]",
+        "[null]", "{}", "{\"a\": 1}", "null", "\"red\"", "7", "[1, 2, \"3\"]", "[1e39, 1, 1]"})
+    for (const char* field : {"ambient", "diffuse", "specular", "attenuation"})
+      docs.push_back(
+          withMesh(lightNode("0"), light("\"type\": \"point\", \"extras\": {\"phong\": {\"" +
+                                         std::string(field) + "\": " + triple + "}}")));
+  for (const char* phong : {"[]", "[null]", "[[]]", "[1]", "{}", "{\"ambient\": null}", "\"x\"",
+                            "null", "true", "0", "{\"x\": {}}"})
+    docs.push_back(withMesh(lightNode("0"), light("\"type\": \"point\", \"extras\": {\"phong\": " +
+                                                  std::string(phong) + "}")));
+  for (const char* extras : {"[]", "\"x\"", "null", "{}", "{\"phong\": null}", "[{\"phong\": 1}]"})
+    docs.push_back(
+        withMesh(lightNode("0"), light("\"type\": \"point\", \"extras\": " + std::string(extras))));
+  for (const char* ext : {"5", "{}", "[]", "{\"light\": 0, \"other\": [1]}", "null"})
+    docs.push_back(withMesh(
+        "[{\"extensions\": {\"KHR_lights_punctual\": " + std::string(ext) + "}}]", two_lights));
+  for (const char* members :
+       {R"("type": "point", "spot": "x")",
+        R"("type": "directional", "spot": {"outerConeAngle": 9})",
+        R"("type": "spot", "spot": {"innerConeAngle": 0.1, "outerConeAngle": 0.2})",
+        R"("type": "area")", R"("type": "point", "name": "caf\u00e9 \ud83d\ude00")",
+        R"("type": "point", "name": 5)", R"("type": "point", "color": [1, 2, 3], "intensity": 2)"})
+    docs.push_back(withMesh(lightNode("0"), light(members)));
+  int loaded = 0;
+  for (const std::string& doc : docs) {
+    SCOPED_TRACE(doc);
+    loaded += expectSameLoad(bytesOf(doc), "edge.gltf", ".");
+  }
+  EXPECT_GT(loaded, static_cast<int>(docs.size()) / 3);
 }
 
 // Duplicate keys (nlohmann keeps the last) and other shapes the fast path
