@@ -40,12 +40,14 @@ struct PngJob {
   int bits = 8;
   PngFilter filter = PngFilter::Up;
   int level = 1;
+  int strategy = Z_DEFAULT_STRATEGY;  // zlib's
   std::size_t row_bytes = 0;  // width * 3 * bits / 8
 };
 
 // Row y of the display image: display transform, sRGB, quantized (16-bit
 // samples big-endian, as PNG stores them).
 void encodeRow(const PngJob& job, int y, unsigned char* out) {
+  const Srgb8Table& srgb8 = srgb8Table();
   const std::size_t offset = std::size_t(y) * std::size_t(job.width);
   for (std::size_t x = 0; x < std::size_t(job.width); ++x) {
     const std::size_t i = offset + x;
@@ -59,7 +61,7 @@ void encodeRow(const PngJob& job, int y, unsigned char* out) {
       }
     } else {
       for (int c = 0; c < 3; ++c) {
-        out[3 * x + std::size_t(c)] = static_cast<unsigned char>(srgbQuantize8(mapped[c]));
+        out[3 * x + std::size_t(c)] = static_cast<unsigned char>(srgbQuantize8(srgb8, mapped[c]));
       }
     }
   }
@@ -81,8 +83,7 @@ bool encodeStrip(const PngJob& job, int y0, int y1, bool last, DeflatedStrip& ou
                  filtered.data() + std::size_t(y - y0) * (rb + 1));
     std::swap(previous, current);
   }
-  return deflateStrip(filtered.data(), filtered.size(), job.level, job.filter != PngFilter::None,
-                      last, out, error);
+  return deflateStrip(filtered.data(), filtered.size(), job.level, job.strategy, last, out, error);
 }
 
 void putBe32(unsigned char* p, uint32_t v) {
@@ -237,6 +238,10 @@ Status writePng(const std::filesystem::path& path, int width, int height, const 
   job.bits = display.bits;
   job.filter = options.filter;
   job.level = options.zlib_level;
+  // Filtered rows deflate best as run lengths at 8 bits (18% smaller than
+  // Z_FILTERED on the default scene, as fast) and with Z_FILTERED's short
+  // matches at 16 (RLE is 60% larger there): bench/results/output.md.
+  if (options.filter != PngFilter::None) job.strategy = display.bits == 8 ? Z_RLE : Z_FILTERED;
   job.row_bytes = std::size_t(width) * 3 * std::size_t(display.bits / 8);
 
   const int strip_rows =

@@ -7,6 +7,9 @@
 // the reference itself) at or below x, bit-identical to the reference.
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <cstddef>
 #include <cstdint>
 
 namespace tessera {
@@ -20,9 +23,30 @@ double srgbEncode(double x);
 int srgbQuantize8Reference(double x);
 int srgbQuantize16(double x);
 
-// srgbQuantize8Reference by threshold lookup: the code at the start of
-// one of 4096 buckets, plus one if x reaches the next threshold. The tables are built on
-// first use, thread-safely.
-int srgbQuantize8(double x);
+// The lookup's tables. A bucket of [0, 1] holds at most one threshold
+// (their spacing is at least 1 / (255 * 12.92) = 3.0e-4, at the linear toe,
+// wider than a bucket's 2.4e-4), so the code is the bucket's first code or
+// the next: no branch.
+struct Srgb8Table {
+  static constexpr int kBuckets = 4096;
+  // t[k - 1]: the smallest x in [0, 1] with srgbQuantize8Reference(x) >= k;
+  // t[255] = 2, above every input.
+  std::array<double, 256> t;
+  std::array<unsigned char, kBuckets> first;  // the code at x = b / kBuckets
+};
+
+// Built on first use, thread-safely.
+const Srgb8Table& srgb8Table();
+
+// srgbQuantize8Reference by threshold lookup: the code at the start of x's
+// bucket, plus one if x reaches the next threshold. Inline: once per sample.
+inline int srgbQuantize8(const Srgb8Table& table, double x) {
+  const double v = x > 0.0 ? (x < 1.0 ? x : 1.0) : 0.0;  // NaN: 0
+  // v * 4096 is exact (a power of two), so its floor is v's bucket.
+  const int b = std::min(Srgb8Table::kBuckets - 1, int(v * Srgb8Table::kBuckets));
+  const int code = table.first[size_t(b)];
+  return code + int(table.t[size_t(code)] <= v);
+}
+inline int srgbQuantize8(double x) { return srgbQuantize8(srgb8Table(), x); }
 
 }  // namespace tessera

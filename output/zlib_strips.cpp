@@ -6,13 +6,12 @@
 
 namespace tessera {
 
-bool deflateStrip(const unsigned char* data, std::size_t size, int level, bool filtered,
+bool deflateStrip(const unsigned char* data, std::size_t size, int level, int strategy,
                   bool last, DeflatedStrip& out, std::string& error) {
   z_stream z{};
   // Raw deflate (negative window bits): the zlib header and trailer are the
   // whole stream's, written once around the strips.
-  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, filtered ? Z_FILTERED : Z_DEFAULT_STRATEGY) !=
-      Z_OK) {
+  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, strategy) != Z_OK) {
     error = "zlib: cannot start deflate";
     return false;
   }

@@ -18,10 +18,11 @@ struct DeflatedStrip {
   std::size_t input_size = 0;
 };
 
-// Deflates one strip's input at zlib `level` (0..9, Z_FILTERED strategy
-// when `filtered`), as the last strip of the stream or not. False (and
-// `error` set) only when zlib fails, which is out of memory.
-bool deflateStrip(const unsigned char* data, std::size_t size, int level, bool filtered,
+// Deflates one strip's input at zlib `level` (0..9) with zlib `strategy`
+// (Z_DEFAULT_STRATEGY, Z_FILTERED, Z_RLE, ...), as the last strip of the
+// stream or not. False (and `error` set) only when zlib fails, which is out
+// of memory.
+bool deflateStrip(const unsigned char* data, std::size_t size, int level, int strategy,
                   bool last, DeflatedStrip& out, std::string& error);
 
 // The zlib header for `level` (CMF = 0x78: deflate, 32 KiB window).
