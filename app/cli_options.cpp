@@ -134,9 +134,9 @@ output:
                            c/(1+c); aces the fitted ACES filmic curve
   --png-bits 8|16          PNG bits per channel (default 8)
   --exr-compression none|rle|zips|zip|piz|dwaa|dwab
-                           EXR compression (default rle: the fastest lossless one
-                           measured; zip and piz make smaller files, slower;
-                           dwaa and dwab are lossy)
+                           EXR compression (default none: the fastest lossless
+                           one measured; rle, zip and piz make smaller files,
+                           slower; dwaa and dwab are lossy)
   --half                   store colour (R,G,B,A, albedo) and normals as half
                            floats; Z, P and lightcount stay 32-bit float
   --exr-layout files|parts|layers

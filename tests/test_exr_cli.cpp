@@ -77,8 +77,8 @@ TEST_F(ExrCli, CompressionAndHalfReachTheFileAndStatsTimeEachWrite) {
   CliRun d = run(render("") + " -o " + path("d.exr"));
   ASSERT_EQ(d.code, 0) << d.err;
   Imf::InputFile def(path("d.exr").c_str());
-  EXPECT_EQ(def.header().compression(), Imf::RLE_COMPRESSION);
-  EXPECT_NE(run("render --help").out.find("default rle"), std::string::npos);
+  EXPECT_EQ(def.header().compression(), Imf::NO_COMPRESSION);
+  EXPECT_NE(run("render --help").out.find("default none"), std::string::npos);
   // --stats-jsonl carries the same fields.
   CliRun j = run(render("--stats-jsonl -") + " -o " + path("j.exr"));
   ASSERT_EQ(j.code, 0) << j.err;

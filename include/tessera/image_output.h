@@ -23,9 +23,11 @@ namespace tessera {
 // (zlib over 1 and 16 scanlines, after a predictor); piz (wavelet + Huffman,
 // 32 scanlines). Lossy: dwaa and dwab (DCT over 32 and 256 scanlines; never
 // a default). The writers' default, kDefaultExrCompression, is the lossless
-// one that measured fastest for a whole frame (bench/results/output.md).
+// one that measured fastest for a whole frame: none (bench/results/output.md;
+// rle is 10-25% smaller for 30-40% more write time, zip and piz 25-45%
+// smaller for several times the CPU time).
 enum class ExrCompression { None, Rle, Zips, Zip, Piz, Dwaa, Dwab };
-inline constexpr ExrCompression kDefaultExrCompression = ExrCompression::Rle;
+inline constexpr ExrCompression kDefaultExrCompression = ExrCompression::None;
 
 // none, rle, zips, zip, piz, dwaa, dwab
 std::optional<ExrCompression> parseExrCompression(std::string_view name);
