@@ -85,7 +85,7 @@ def test_write_exr_writes_the_cli_file_byte_for_byte(cli, default_scene_path, tm
     frame = tessera.Renderer(2).render(scene, width=W, height=H, aovs=ALL_AOVS)
     py_out = tmp_path / "py.exr"
     tessera.write_exr(str(py_out), frame)
-    assert exr.compression(str(py_out)) == 1  # RLE, as the CLI's (the default)
+    assert exr.compression(str(py_out)) == 0  # none, as the CLI's (the default)
     assert py_out.read_bytes() == cli_out.read_bytes()
     # Only the beauty when asked for no AOV.
     tessera.write_exr(str(py_out), frame, aovs=())
