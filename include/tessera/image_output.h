@@ -24,8 +24,8 @@ namespace tessera {
 // 32 scanlines). Lossy: dwaa and dwab (DCT over 32 and 256 scanlines; never
 // a default). The writers' default, kDefaultExrCompression, is the lossless
 // one that measured fastest for a whole frame: none (bench/results/output.md;
-// rle is 10-25% smaller for 30-40% more write time, zip and piz 25-45%
-// smaller for several times the CPU time).
+// rle is 12% smaller for 1.4x the CPU time, zip and piz 34-49% smaller for
+// about 11x, on the default scene's float beauty).
 enum class ExrCompression { None, Rle, Zips, Zip, Piz, Dwaa, Dwab };
 inline constexpr ExrCompression kDefaultExrCompression = ExrCompression::None;
 
