@@ -3,10 +3,10 @@
 //
 // A 16x16 tile touches one 64-byte line per plane and row: some 320 lines
 // of the G-buffer and 64 of the image, each in a different 4 KiB page.
-// Read tile by tile, the 1080p G-buffer took 2.2x as long as one streaming
-// read (software prefetches a few tiles ahead: still 1.9x), while reading
-// each plane's band of a few rows front to back and then the tiles from
-// the cache took 1.1-1.3x (bench/results/lighting.md): the pass touches a
+// Read tile by tile, the 1080p G-buffer took 3x as long as one streaming
+// read (software prefetches two tiles ahead: still 2x), while touching
+// each plane's band of 4 rows front to back and then reading the tiles from
+// the cache took 1.5x (bench/results/lighting.md): the pass touches a
 // band's lines that way first (touchLines), then shades the band's tiles.
 // The image is written once and not read back by the pass:
 // its whole lines go out as streaming stores (no read for ownership, not
