@@ -23,13 +23,16 @@ inline __m256 dot3(__m256 ax, __m256 ay, __m256 az, __m256 bx, __m256 by, __m256
                        _mm256_mul_ps(az, bz));
 }
 
-// The primitive entries of a group of 8 pixels, at most kMaxEntries of
-// them: each field is a broadcast of the first entry's value, then each
-// further entry's value blended into its lanes. Per lane that is exactly
-// the value the scalar path reads, and for the 1-3 primitives a group of
-// small triangles shows it is far cheaper than gathers (measured slower
-// than the scalar code) or the scalar path itself.
-constexpr int kMaxEntries = 4;
+// The primitive entries of a group of 8 pixels (at most one per lane):
+// each field is a broadcast of the first entry's value, then each further
+// entry's value blended into its lanes. Per lane that is exactly the value
+// the scalar path reads, and for the 1-3 primitives a group of small
+// triangles shows it is far cheaper than gathers (measured slower than the
+// scalar code) or the scalar path itself. Groups of more entries pay a
+// blend per entry; sending them to the scalar path (as when this was 4)
+// cost more than all the textured SIMD lanes together on DamagedHelmet (8%
+// of its textured pixels at ten times the cost).
+constexpr int kMaxEntries = 8;
 struct GroupEntries {
   const char* entry[kMaxEntries];
   __mmask8 lanes[kMaxEntries];      // the lanes showing entry j
@@ -597,8 +600,7 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
       for (int k = 1; k < planes; ++k) _mm256_storeu_ps(out + k * kResolveSegment, zero_f);
       continue;
     }
-    // The group's distinct primitives, first lane first; more than
-    // kMaxEntries go back to the scalar path.
+    // The group's distinct primitives, first lane first.
     GroupEntries g;
     __mmask8 left = covered;
     while (left != 0 && g.count < kMaxEntries) {

@@ -1,17 +1,20 @@
 // The resolve's per-pixel arithmetic in SIMD, for the common case: a
 // perspective camera and primitives whose coefficients are their material's
-// (no texture, no vertex colour), with or without Gouraud colours. Eight pixels per
-// step: the barycentrics and the position in double (8 lanes of AVX-512),
-// the rest in float. The pixels of a group show at most four primitives
-// (more go back to the scalar path), whose constants are broadcast and
-// blended lane by lane: gathering them per lane was measured slower than
-// the scalar code.
+// (no texture, no vertex colour) or textured ones (PrimitiveResolve::
+// simd_textured: footprint, trilinear sampling, the metallic-roughness
+// mapping and the normal map per lane), with or without Gouraud colours.
+// Eight pixels per step: the barycentrics and the position in double (8
+// lanes of AVX-512), the rest in float. The primitives of a group are
+// broadcast and blended lane by lane: gathering them per lane was measured
+// slower than the scalar code.
 //
-// The kernel repeats resolve.cpp's scalar expressions operation for
-// operation, in the same order, without contraction (-ffp-contract=off on
-// both files), so it writes the same bits; tests compare the two. The pixels
-// it leaves (other groups, and where the interpolated normal vanishes: the
-// face-normal fallback) are returned in a mask for the scalar code.
+// The kernel repeats resolve.cpp's scalar expressions (and
+// scene/texture_sampling.h's sampler) operation for operation, in the same
+// order, without contraction (-ffp-contract=off on both files), so it
+// writes the same bits; tests compare the two. The pixels it leaves (vertex
+// colours, a second textured material in one group of 8, and where the
+// interpolated normal vanishes: the face-normal fallback) are returned in a
+// mask for the scalar code.
 #pragma once
 
 #include <cstdint>
