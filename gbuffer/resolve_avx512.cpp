@@ -287,28 +287,43 @@ bool sameTaps(const TextureSlot& a, const TextureSlot& b) {
          __builtin_memcmp(a.level_height, b.level_height, sizeof(a.level_height)) == 0;
 }
 
-// The slot's linear channels (bit c of channels: channel c wanted) at its taps.
-void filterTaps(const TextureSlot& slot, const Taps& taps, __mmask8 active, unsigned channels,
-                __m256 out[4]) {
-  const Texture& t = *slot.texture;
-  const int* const texels = reinterpret_cast<const int*>(t.texels.data());
-  const bool srgb = t.color_space == ColorSpace::Srgb;
-  const __m256i lanes = _mm256_cmpgt_epi32(
+// A slot's texels at its taps, as the gathers return them (RGBA8 each).
+struct TapTexels {
+  __m256i texel[2][4];
+};
+
+inline __m256i activeLanes(__mmask8 active) {
+  return _mm256_cmpgt_epi32(
       _mm256_and_si256(_mm256_set1_epi32(active), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
       _mm256_setzero_si256());
-  const __m256 lanes_f = _mm256_castsi256_ps(lanes);
+}
+
+// The gathers alone: the resolve issues every slot's before it filters any,
+// so their cache misses overlap (filtering each slot right after its own
+// gathers left about half the textured time waiting on memory).
+void gatherTaps(const TextureSlot& slot, const Taps& taps, __mmask8 active, TapTexels& out) {
+  const int* const texels = reinterpret_cast<const int*>(slot.texture->texels.data());
+  const __m256i lanes = activeLanes(active);
+  for (int k = 0; k < (taps.second ? 2 : 1); ++k)
+    for (int q = 0; q < 4; ++q)
+      out.texel[k][q] = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), texels, taps.offset[k][q], lanes, 1);
+}
+
+// The slot's linear channels (bit c of channels: channel c wanted) from its
+// gathered texels.
+void filterTexels(const TextureSlot& slot, const Taps& taps, const TapTexels& in, __mmask8 active,
+                  unsigned channels, __m256 out[4]) {
+  const bool srgb = slot.texture->color_space == ColorSpace::Srgb;
+  const __m256 lanes_f = _mm256_castsi256_ps(activeLanes(active));
   const __m256i byte = _mm256_set1_epi32(0xff);
   const __m256 inv255 = _mm256_set1_ps(1.0f / 255.0f);
   __m256 level[2][4];
   for (int k = 0; k < (taps.second ? 2 : 1); ++k) {
-    __m256i texel[4];
-    for (int q = 0; q < 4; ++q)
-      texel[q] = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), texels, taps.offset[k][q], lanes, 1);
     for (int c = 0; c < 4; ++c) {
       if (!(channels >> c & 1)) continue;
       __m256 v[4];
       for (int q = 0; q < 4; ++q) {
-        const __m256i code = _mm256_and_si256(_mm256_srli_epi32(texel[q], 8 * c), byte);
+        const __m256i code = _mm256_and_si256(_mm256_srli_epi32(in.texel[k][q], 8 * c), byte);
         v[q] = (srgb && c < 3)
                    ? _mm256_mask_i32gather_ps(_mm256_setzero_ps(), kSrgbToLinear.data(), code, lanes_f, 4)
                    : _mm256_mul_ps(_mm256_cvtepi32_ps(code), inv255);
@@ -344,7 +359,9 @@ void sampleSlotAvx512(const TextureSlot& slot, int lanes, const float* u, const 
   LodCache cache;
   const Taps taps = computeTaps(slot, uv, active, cache);
   __m256 out[4];
-  filterTaps(slot, taps, active, 0xf, out);
+  TapTexels texels;
+  gatherTaps(slot, taps, active, texels);
+  filterTexels(slot, taps, texels, active, 0xf, out);
   alignas(32) float result[4][8];
   for (int c = 0; c < 4; ++c) _mm256_store_ps(result[c], out[c]);
   for (int c = 0; c < 4; ++c)
@@ -470,6 +487,7 @@ TexturedLanes shadeTextured(const ResolveSegmentInput& in, const GroupEntries& g
   SlotUv sets[2];
   bool have_set[2] = {false, false};
   Taps taps[4];
+  TapTexels texels[4];
   LodCache cache;
   __m256 sample[4][4];
   for (int k = 0; k < 4; ++k) {
@@ -486,8 +504,10 @@ TexturedLanes shadeTextured(const ResolveSegmentInput& in, const GroupEntries& g
     } else {
       taps[k] = computeTaps(slot, transformUv(slot, sets[set]), textured, cache);
     }
-    filterTaps(slot, taps[k], textured, channels[k], sample[k]);
+    gatherTaps(slot, taps[k], textured, texels[k]);
   }
+  for (int k = 0; k < 4; ++k)
+    if (wanted[k]) filterTexels(*slots[k], taps[k], texels[k], textured, channels[k], sample[k]);
 
   // mappedCoefficients
   TexturedLanes out;
