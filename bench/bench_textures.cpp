@@ -14,7 +14,8 @@
 //   Paired   (one benchmark for both) a Textured and a Factors frame in
 //            turn, each in its own warm Renderer and Frame; counters are
 //            the median gbuffer_ms of each and their ratio, so machine
-//            drift falls on both sides alike
+//            drift falls on both sides alike, and the fastest frame of each
+//            and their ratio (on a loaded machine, the least disturbed)
 // Counters: gbuffer_ms (Frame::stats, vertex stage + bin + raster and
 // resolve), raster_ms (raster and resolve); the benchmark's own time is the
 // whole Renderer::render call.
@@ -148,6 +149,12 @@ void pairedFrames(benchmark::State& state) {
   state.counters["textured_gbuffer_ms"] = t;
   state.counters["factors_gbuffer_ms"] = f;
   state.counters["ratio"] = f > 0 ? t / f : 0.0;
+  // The fastest frame of each: on a shared machine the least disturbed.
+  const double tmin = *std::min_element(textured.begin(), textured.end());
+  const double fmin = *std::min_element(factors.begin(), factors.end());
+  state.counters["textured_min_ms"] = tmin;
+  state.counters["factors_min_ms"] = fmin;
+  state.counters["ratio_of_min"] = fmin > 0 ? tmin / fmin : 0.0;
 }
 
 void BM_First_Textured(benchmark::State& state) { firstFrame(state, true); }
