@@ -1,12 +1,12 @@
 // The scene on the GPU: one vertex array per mesh (position and normal
 // interleaved, 24 bytes a vertex, plus 32-bit indices) and every
 // instance's matrices in a shader storage buffer (GpuInstance, 144 bytes),
-// drawn as one instanced draw per batch: the instances of one mesh that
-// share a material and a handedness, with the material's Phong
-// coefficients as uniforms. The coefficients are the untextured material's, as Tessera's
-// resolve computes them (the extras.phong fields, else the
-// metallic-roughness mapping); textures, vertex colours and animation are
-// not drawn, and a scene that has them is warned about.
+// drawn as one instanced draw per batch: the instances of one mesh (so of
+// one material) with the same handedness, the material's Phong
+// coefficients as uniforms. The coefficients are the untextured
+// material's, as Tessera's resolve computes them (the extras.phong fields,
+// else the metallic-roughness mapping); textures, vertex colours and
+// animation are not drawn, and a scene that has them is warned about.
 #pragma once
 
 #include <cstdint>
