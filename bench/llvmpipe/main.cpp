@@ -258,12 +258,21 @@ int run(const Options& o) {
   if (!o.aovs.empty())
     if (Status s = passes->readGBufferAovs(*targets, gbuffer); !s) return fail(s.error());
 
+  // Written as tessera render writes them: its default compression and PNG
+  // encoding, on the frame's threads (it adds header attributes naming the
+  // camera and settings, a few hundred bytes, left out here).
+  FrameExrOptions exr_options;
+  exr_options.exr.threads = o.threads;
+  PngWriteOptions png_options;
+  png_options.threads = o.threads;
   t0 = Clock::now();
-  if (Status s = writeFrameExr(o.exr, beauty, gbuffer, o.aovs); !s) return fail(s.error());
+  if (Status s = writeFrameExr(o.exr, beauty, gbuffer, o.aovs, nullptr, std::nullopt, exr_options); !s)
+    return fail(s.error());
   t.write_exr = msSince(t0);
   if (!o.png.empty()) {
     t0 = Clock::now();
-    if (Status s = writeFramePng(o.png, beauty); !s) return fail(s.error());
+    if (Status s = writeFramePng(o.png, beauty, DisplaySettings{}, png_options); !s)
+      return fail(s.error());
     t.write_png = msSince(t0);
   }
   t.total = msSince(start);
