@@ -130,8 +130,8 @@ print("Where the time goes, one run of each with --stats (ms; llvmpipe with --fr
 print()
 print("| Tessera | ms | llvmpipe | ms |")
 print("| --- | --- | --- | --- |")
-left = [(k, tt[k]) for k in ("load", "gbuffer", "lighting", "post", "write", "write_exr", "write_png",
-                              "total") if k in tt]
+left = [(k, tt[k]) for k in ("load", "alloc", "gbuffer", "lighting", "post", "write", "write_exr",
+                              "write_png", "total") if k in tt]
 right = [(k, lt[k]) for k in ("load", "context", "compile", "upload", "targets", "first_gbuffer",
                               "first_lighting", "warm_gbuffer", "warm_lighting", "readback",
                               "write_exr", "write_png", "total")]
