@@ -2,6 +2,7 @@
 tessera_layer(core)
 target_sources(tessera_core PRIVATE
   cpu_features.cpp
+  huge_pages.cpp
   isa.cpp
   memory_budget.cpp
   memory_budget.cpp
