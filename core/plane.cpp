@@ -1,36 +1,46 @@
 #include <tessera/plane.h>
 
-#include <sys/mman.h>
-
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
-#include <cstdlib>
-#include <new>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/huge_pages.h"
+
 namespace tessera::detail {
 namespace {
 
-constexpr size_t kCacheLine = 64;
-constexpr size_t kHugePage = size_t(2) << 20;
+constexpr size_t kHugePage = large::kHugePageBytes;
 // Below this, one thread fills faster than tasks can be spawned.
 constexpr size_t kParallelBytes = size_t(1) << 20;
 
-}  // namespace
-
-void* allocatePlane(size_t bytes) {
-  const size_t align = bytes >= kHugePage ? kHugePage : kCacheLine;
-  const size_t rounded = (bytes + align - 1) / align * align;  // aligned_alloc's rule
-  void* p = std::aligned_alloc(align, rounded);
-  if (!p) throw std::bad_alloc();
-  if (align == kHugePage) madvise(p, rounded, MADV_HUGEPAGE);  // a hint; failure is harmless
-  return p;
+int64_t nowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
-void freePlane(void* p) { std::free(p); }
+bool allZeroBytes(const void* p, size_t n) {
+  const unsigned char* b = static_cast<const unsigned char*>(p);
+  return std::all_of(b, b + n, [](unsigned char c) { return c == 0; });
+}
+
+}  // namespace
+
+PlaneMemory allocatePlane(size_t bytes) {
+  const large::Block b = large::allocate(bytes, false);
+  return PlaneMemory{b.data, b.zeroed};
+}
+
+void freePlane(void* p) { large::release(p); }
+
+void touchPlane(void* dst, size_t bytes, bool zeroed) {
+  // A reused block was faulted in by its last user.
+  if (zeroed) large::firstTouch(dst, bytes, true);
+}
 
 namespace {
 
@@ -53,17 +63,26 @@ void fillRange(char* dst, const void* src, size_t elem_size, size_t begin, size_
 
 }  // namespace
 
-void fillPlane(void* dst, const void* src, size_t elem_size, size_t count) {
+void fillPlane(void* dst, const void* src, size_t elem_size, size_t count, bool fresh,
+               bool zeroed) {
+  if (count == 0) return;
+  if (fresh && zeroed && allZeroBytes(src, elem_size)) {  // already the value: touch only
+    large::firstTouch(dst, count * elem_size, true);
+    return;
+  }
+  // Filling fresh memory is its first touch: the time is counted as such.
+  const int64_t t0 = fresh && zeroed ? nowNs() : 0;
   auto fill = [&](size_t begin, size_t end) {
     fillRange(static_cast<char*>(dst), src, elem_size, begin, end);
   };
   if (count * elem_size < kParallelBytes) {
     fill(0, count);
-    return;
+  } else {
+    const size_t grain = kHugePage / elem_size;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, count, grain),
+                      [&](const tbb::blocked_range<size_t>& r) { fill(r.begin(), r.end()); });
   }
-  const size_t grain = kHugePage / elem_size;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, grain),
-                    [&](const tbb::blocked_range<size_t>& r) { fill(r.begin(), r.end()); });
+  if (t0) large::addFirstTouchTime(nowNs() - t0);
 }
 
 void copyPlane(void* dst, const void* src, size_t bytes) {
