@@ -27,7 +27,20 @@ void GBuffer::reshape(int w, int h, bool with_gouraud) {
   const size_t n = size_t(w) * size_t(h);
   const bool same = w == width && h == height && depth.size() == n && shininess.size() == n &&
                     (with_gouraud ? gouraud.x.size() == n : gouraud.x.empty());
-  if (!same) allocate(w, h, with_gouraud);
+  if (same) return;
+  // A new shape: every plane's memory is first touched (in parallel, on huge
+  // pages), not filled: the G-buffer pass writes every plane at every pixel,
+  // and clearing 182 MB first was a second full write of it.
+  width = w;
+  height = h;
+  for (Plane<float>* p : {&depth, &view_depth, &shininess}) p->resizeUninitialized(n);
+  visibility.resizeUninitialized(n);
+  for (Plane3* p : {&position, &normal, &ka, &kd, &ks, &ke}) p->resizeUninitialized(n);
+  if (with_gouraud) {
+    gouraud.resizeUninitialized(n);
+  } else {
+    gouraud = Plane3{};  // frees the planes
+  }
 }
 
 }  // namespace tessera

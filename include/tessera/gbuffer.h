@@ -32,6 +32,11 @@ namespace tessera {
 struct Plane3 {
   Plane<float> x, y, z;
   void resize(size_t n, float v) { x.assign(n, v); y.assign(n, v); z.assign(n, v); }
+  void resizeUninitialized(size_t n) {
+    x.resizeUninitialized(n);
+    y.resizeUninitialized(n);
+    z.resizeUninitialized(n);
+  }
   Vec3 get(size_t i) const { return Vec3(x[i], y[i], z[i]); }
   void set(size_t i, const Vec3& v) { x[i] = v.x; y[i] = v.y; z[i] = v.z; }
 };
@@ -67,9 +72,9 @@ struct GBuffer {
 
   // Sizes every plane and clears it to the empty value.
   void allocate(int w, int h, bool with_gouraud);
-  // Sizes every plane as allocate does, but when the buffer already has this
-  // shape leaves the values as they are: for the G-buffer pass, which
-  // writes every plane at every pixel, tile by tile in parallel.
+  // Sizes every plane as allocate does, but leaves the values unset (fresh
+  // memory first touched, reused memory as it was): for the G-buffer pass,
+  // which writes every plane at every pixel, tile by tile in parallel.
   void reshape(int w, int h, bool with_gouraud);
 };
 
