@@ -150,7 +150,7 @@ void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& pl
   for (size_t t = 1; t <= tiles; ++t) offsets[t + 1] += offsets[t];
 
   // Pass 2: each setup's index into its tiles' lists, in draw order.
-  bins.entries.resize(entry_count);  // no-op on a reused frame of the same size
+  bins.entries.resizeForOverwrite(entry_count);  // every entry is written below
   uint32_t* const entries = bins.entries.data();
   uint32_t* const cursor = offsets + 1;
   const uint32_t setup_count = uint32_t(bins.setups.size());
@@ -177,8 +177,9 @@ void binTriangles(const FrameGeometry& geometry, const TileGrid& grid, BinnedFra
     frame.stats = BinStats{};
     frame.chunks.resize(chunk_count);  // existing chunks keep their arrays
     frame.chunk_stats.assign(chunk_count, BinStats{});
-    frame.snapped.resize(geometry.vertexCount());  // no-op once the frame has this size
-    frame.vertex_codes.resize(geometry.vertexCount());
+    // Written for every vertex below (snapped where the code is 0): not cleared.
+    frame.snapped.resizeForOverwrite(geometry.vertexCount());
+    frame.vertex_codes.resizeForOverwrite(geometry.vertexCount());
   }
   // Per vertex first: no dependencies from one vertex to the next, so the
   // divisions and roundings overlap, and each is done once, not per use.

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/large_array.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/setup.h"
 
@@ -34,10 +35,12 @@ struct TileGrid {
 };
 
 // One chunk's bins: 76 B per set-up triangle plus 4 B per (triangle, tile).
+// LargeArrays (core/large_array.h): a chunk's 4096 setups (311 KB) come from
+// a huge-page slab, first touched by the task that bins the chunk.
 struct ChunkBins {
-  std::vector<TriangleSetup> setups;   // in draw order
-  std::vector<uint32_t> tile_offsets;  // tileCount() + 2 (the last is scratch): setups of
-  std::vector<uint32_t> entries;       //   tile t are entries[tile_offsets[t] .. tile_offsets[t+1])
+  LargeArray<TriangleSetup> setups;   // in draw order
+  LargeArray<uint32_t> tile_offsets;  // tileCount() + 2 (the last is scratch): setups of
+  LargeArray<uint32_t> entries;       //   tile t are entries[tile_offsets[t] .. tile_offsets[t+1])
 };
 
 // What binning counted, per primitive.
@@ -59,8 +62,8 @@ struct BinnedFrame {
   // Scratch, per vertex of the frame (13 B): snapVertex's result where the
   // vertex is inside every clip plane, and its outcode (kNonFiniteVertex
   // for NaN or infinite coordinates).
-  std::vector<SnappedVertex> snapped;
-  std::vector<uint8_t> vertex_codes;
+  LargeArray<SnappedVertex> snapped;
+  LargeArray<uint8_t> vertex_codes;
   std::vector<BinStats> chunk_stats;  // scratch, per chunk
   static constexpr uint8_t kNonFiniteVertex = 0x80;
 

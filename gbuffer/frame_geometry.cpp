@@ -12,10 +12,18 @@ namespace tessera {
 
 namespace {
 
-// Sizes v to n, or empties it when the frame does not use it. A vector that
-// already has n elements is left as it is: a frame that reuses the last
-// frame's arrays touches no new memory (at 250k triangles, page faults on
-// ~35 MB of fresh arrays cost more than the transform itself).
+// Sizes v to n, or empties it when the frame does not use it, keeping its
+// capacity: a frame that reuses the last frame's arrays touches no new
+// memory (at 250k triangles, page faults on ~35 MB of fresh arrays in 4 KiB
+// pages cost more than the transform itself). The stage writes every
+// element: a LargeArray's new elements are left unset, not zero-filled.
+template <class T> void sizeFor(LargeArray<T>& v, bool used, size_t n) {
+  if (used) {
+    v.resizeForOverwrite(n);
+  } else {
+    v.clear();
+  }
+}
 template <class T> void sizeFor(std::vector<T>& v, bool used, size_t n) {
   if (used) {
     v.resize(n);

@@ -15,6 +15,7 @@
 #include <tessera/material.h>
 #include <tessera/math.h>
 #include <tessera/scene.h>
+#include "core/large_array.h"
 #include "scene/texture_sampling.h"
 
 namespace tessera {
@@ -27,19 +28,22 @@ struct MaterialTextures {
   bool masked = false;    // alphaMode MASK: the raster walk alpha-tests its fragments
 };
 
+// The per-vertex and per-primitive arrays are LargeArrays
+// (core/large_array.h): huge pages, first touched in parallel when they
+// grow, never zero-filled before the vertex stage writes them.
 struct FrameGeometry {
   // Per vertex (all instances, concatenated in instance order).
-  std::vector<Vec4> clip;            // reversed-Z clip space (core/frame_camera.h)
-  std::vector<Vec3> world_position;
-  std::vector<Vec3> world_normal;    // unit
-  std::vector<uint32_t> vertex_material;  // the material of the vertex's mesh
+  LargeArray<Vec4> clip;            // reversed-Z clip space (core/frame_camera.h)
+  LargeArray<Vec3> world_position;
+  LargeArray<Vec3> world_normal;    // unit
+  LargeArray<uint32_t> vertex_material;  // the material of the vertex's mesh
   // Filled only when some material or mesh uses them (else empty):
   std::vector<Vec2> texcoord0, texcoord1;  // (0, 0) for a mesh without the set
-  std::vector<Vec4> color;                 // COLOR_0, (1, 1, 1, 1) for a mesh without
-  std::vector<Vec4> world_tangent;         // unit xyz, w = bitangent sign (mirroring folded in)
+  LargeArray<Vec4> color;                  // COLOR_0, (1, 1, 1, 1) for a mesh without
+  LargeArray<Vec4> world_tangent;          // unit xyz, w = bitangent sign (mirroring folded in)
   // Per primitive (all instances, in instance then triangle order: the draw order).
-  std::vector<uint32_t> vertices;    // 3 per primitive, counter-clockwise front faces
-  std::vector<uint32_t> material;    // index into materials
+  LargeArray<uint32_t> vertices;    // 3 per primitive, counter-clockwise front faces
+  LargeArray<uint32_t> material;    // index into materials
   std::vector<Material> materials;
   std::vector<MaterialTextures> material_textures;  // one per material
   std::vector<std::shared_ptr<const Texture>> textures;  // keeps the slots' pointers alive
