@@ -27,45 +27,32 @@ size_t lightsPerChunk(size_t n) {
   return std::max(kMinLightsPerChunk, (n + kMaxLightChunks - 1) / kMaxLightChunks);
 }
 
-// One chunk of lights binned: its (tile, light) pairs in light order, as
-// two arrays, and per tile how many (then, after the prefix sums, where the
-// chunk's first light of that tile goes in the final list).
-struct ChunkBins {
-  std::unique_ptr<uint32_t[]> tiles, lights;  // uninitialised past size
-  size_t size = 0, capacity = 0;
-  std::vector<uint32_t> per_tile;
+// Room for `extra` more pairs past the `used` ones of a chunk's array,
+// growing geometrically and keeping them; the array's size becomes
+// used + extra until the caller trims it to what was written.
+void makeRoom(LargeArray<uint32_t>& a, size_t used, size_t extra) {
+  a.resizeForOverwrite(used);
+  if (used + extra > a.capacity()) a.reserve(std::max(2 * a.capacity(), used + extra));
+  a.resizeForOverwrite(used + extra);
+}
 
-  // Room for `extra` more pairs, growing geometrically.
-  void reserve(size_t extra) {
-    if (size + extra <= capacity) return;
-    capacity = std::max(2 * capacity, size + extra);
-    for (std::unique_ptr<uint32_t[]>* a : {&tiles, &lights}) {
-      std::unique_ptr<uint32_t[]> grown(new uint32_t[capacity]);
-      std::copy(a->get(), a->get() + size, grown.get());
-      *a = std::move(grown);
-    }
+// The bounds as arrays, for the kernels' row loads, into the scratch.
+TileBoundsView boundsArrays(const std::vector<TileDepthBounds>& bounds, int tiles_x,
+                            LightBinScratch& s) {
+  const size_t n = bounds.size();
+  s.z_min.resizeForOverwrite(n);
+  s.z_max.resizeForOverwrite(n);
+  s.slice_scale.resizeForOverwrite(n);
+  s.slice_mask.resizeForOverwrite(n);
+  for (size_t t = 0; t < n; ++t) {
+    s.z_min[t] = bounds[t].z_min;
+    s.z_max[t] = bounds[t].z_max;
+    s.slice_scale[t] = bounds[t].slice_scale;
+    s.slice_mask[t] = bounds[t].slice_mask;
   }
-};
-
-// The bounds as arrays, for the kernels' row loads.
-struct TileBoundsArrays {
-  std::vector<float> z_min, z_max, slice_scale;
-  std::vector<uint32_t> slice_mask;
-  explicit TileBoundsArrays(const std::vector<TileDepthBounds>& bounds)
-      : z_min(bounds.size()), z_max(bounds.size()), slice_scale(bounds.size()),
-        slice_mask(bounds.size()) {
-    for (size_t t = 0; t < bounds.size(); ++t) {
-      z_min[t] = bounds[t].z_min;
-      z_max[t] = bounds[t].z_max;
-      slice_scale[t] = bounds[t].slice_scale;
-      slice_mask[t] = bounds[t].slice_mask;
-    }
-  }
-  TileBoundsView view(int tiles_x) const {
-    return TileBoundsView{z_min.data(), z_max.data(), slice_scale.data(), slice_mask.data(),
-                          tiles_x};
-  }
-};
+  return TileBoundsView{s.z_min.data(), s.z_max.data(), s.slice_scale.data(),
+                        s.slice_mask.data(), tiles_x};
+}
 
 RectCamera rectCamera(const FrameCamera& cam, const LightingTileGrid& grid) {
   RectCamera rc{};
@@ -163,16 +150,16 @@ void buildTileLightLists(const LightSet& set, const FrameCamera& camera,
   const size_t n = set.lights.size();
   if (mode == CullingMode::None) {
     out.offsets.clear();
-    out.lights.resize(n);
+    out.lights.resizeForOverwrite(n);
     std::iota(out.lights.begin(), out.lights.end(), 0u);
     return;
   }
   const size_t tiles = size_t(grid.count());
   const size_t per_chunk = lightsPerChunk(n);
   const size_t chunk_count = (n + per_chunk - 1) / per_chunk;
-  std::vector<ChunkBins> chunks(chunk_count);
-  const TileBoundsArrays arrays(bounds);
-  const TileBoundsView view = arrays.view(grid.tiles_x);
+  std::vector<LightBinScratch::Chunk>& chunks = out.scratch.chunks;
+  if (chunks.size() < chunk_count) chunks.resize(chunk_count);  // kept: their arrays too
+  const TileBoundsView view = boundsArrays(bounds, grid.tiles_x, out.scratch);
   const CullKernels& kernel = cullKernels(isa);
   const auto bin = mode == CullingMode::Clusters ? kernel.bin_light_clusters : kernel.bin_light;
   const RectCamera rect_camera = rectCamera(camera, grid);
@@ -182,10 +169,13 @@ void buildTileLightLists(const LightSet& set, const FrameCamera& camera,
   binning.beforeTasks();
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
     binning.taskBegins();
-    ChunkBins& bins = chunks[c];
+    LightBinScratch::Chunk& bins = chunks[c];
     bins.per_tile.assign(tiles, 0);
     const size_t first = c * per_chunk, last = std::min(n, first + per_chunk);
-    bins.reserve(8 * (last - first));  // lights touch a few tiles each; grows past that
+    size_t size = 0;  // pairs so far
+    // Lights touch a few tiles each; grows past that.
+    makeRoom(bins.tiles, 0, 8 * (last - first));
+    makeRoom(bins.lights, 0, 8 * (last - first));
     LightSpheres spheres;
     LightRects rects;
     for (size_t i0 = first; i0 < last; i0 += kRectBatch) {
@@ -196,12 +186,18 @@ void buildTileLightLists(const LightSet& set, const FrameCamera& camera,
       for (uint32_t todo = rects.visible & ((1u << count) - 1u); todo; todo &= todo - 1u) {
         const int k = std::countr_zero(todo);
         const LightRect rect = rectOf(rects, k);
-        bins.reserve(size_t(rect.tx1 - rect.tx0 + 1) * size_t(rect.ty1 - rect.ty0 + 1) +
-                     kBinSlack);
-        bins.size += bin(view, rect, uint32_t(i0) + uint32_t(k), bins.tiles.get() + bins.size,
-                         bins.lights.get() + bins.size, bins.per_tile.data());
+        const size_t room =
+            size_t(rect.tx1 - rect.tx0 + 1) * size_t(rect.ty1 - rect.ty0 + 1) + kBinSlack;
+        if (size + room > bins.tiles.size()) {
+          makeRoom(bins.tiles, size, room);
+          makeRoom(bins.lights, size, room);
+        }
+        size += bin(view, rect, uint32_t(i0) + uint32_t(k), bins.tiles.data() + size,
+                    bins.lights.data() + size, bins.per_tile.data());
       }
     }
+    bins.tiles.resizeForOverwrite(size);  // the pairs written; the capacity stays
+    bins.lights.resizeForOverwrite(size);
     binning.taskEnds();
   });
   binning.afterTasks();
@@ -210,21 +206,22 @@ void buildTileLightLists(const LightSet& set, const FrameCamera& camera,
   // chunk's count per tile becomes the slot its first light goes to. One
   // serial pass (tiles x chunks additions, ~0.1 ms at most): two parallel
   // ones cost more in waking the other thread than they saved.
-  out.offsets.resize(tiles + 1);
+  out.offsets.resizeForOverwrite(tiles + 1);  // every entry written below
   uint32_t slot = 0;
   for (size_t t = 0; t < tiles; ++t) {
     out.offsets[t] = slot;
-    for (ChunkBins& bins : chunks) slot += std::exchange(bins.per_tile[t], slot);
+    for (size_t c = 0; c < chunk_count; ++c)
+      slot += std::exchange(chunks[c].per_tile[t], slot);
   }
   out.offsets[tiles] = slot;
-  out.lights.resize(out.offsets[tiles]);
+  out.lights.resizeForOverwrite(out.offsets[tiles]);  // every entry scattered below
   // Each chunk scatters its pairs, in light order: the lists stay ascending.
   scattering.beforeTasks();
   tbb::parallel_for(size_t(0), chunk_count, [&](size_t c) {
     scattering.taskBegins();
-    ChunkBins& bins = chunks[c];
+    LightBinScratch::Chunk& bins = chunks[c];
     uint32_t* const next = bins.per_tile.data();
-    for (size_t k = 0; k < bins.size; ++k) out.lights[next[bins.tiles[k]]++] = bins.lights[k];
+    for (size_t k = 0; k < bins.tiles.size(); ++k) out.lights[next[bins.tiles[k]]++] = bins.lights[k];
     scattering.taskEnds();
   });
   scattering.afterTasks();

@@ -22,6 +22,7 @@
 
 #include <tessera/frame_camera.h>
 #include <tessera/shading.h>
+#include "core/large_array.h"
 #include "lighting/cull_kernels.h"
 #include "lighting/kernel_isa.h"
 #include "lighting/light_terms.h"
@@ -29,11 +30,25 @@
 
 namespace tessera {
 
+// The build's working arrays, kept with the lists so that a frame after the
+// first allocates nothing (at a million lights the pairs are ~64 MB).
+struct LightBinScratch {
+  struct Chunk {
+    LargeArray<uint32_t> tiles, lights;  // one chunk's (tile, light) pairs, in light order
+    LargeArray<uint32_t> per_tile;       // its pairs per tile, then where they go
+  };
+  std::vector<Chunk> chunks;
+  LargeArray<float> z_min, z_max, slice_scale;  // the tile bounds as arrays, for the kernels
+  LargeArray<uint32_t> slice_mask;
+};
+
+// Storage: LargeArrays (core/large_array.h), huge pages, reused frame to frame.
 struct TileLightLists {
   // tiles + 1 entries: the lights of tile t are lights[offsets[t] .. offsets[t+1]).
   // Empty (CullingMode::None): every tile's list is all of `lights`.
-  std::vector<uint32_t> offsets;
-  std::vector<uint32_t> lights;  // indices into LightSet::lights
+  LargeArray<uint32_t> offsets;
+  LargeArray<uint32_t> lights;  // indices into LightSet::lights
+  LightBinScratch scratch;
   size_t count(int tile) const {
     return offsets.empty() ? lights.size() : offsets[size_t(tile) + 1] - offsets[size_t(tile)];
   }
