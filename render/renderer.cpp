@@ -6,6 +6,7 @@
 
 #include <tbb/task_arena.h>
 
+#include "core/huge_pages.h"
 #include "core/stopwatch.h"
 #include "render/frame_budget.h"
 #include "scene/pose.h"
@@ -278,6 +279,9 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
   if (!settings.light_count) frame.light_count = Plane<float>{};
 
   Status failure;
+  // What this frame allocates (G-buffer, images, geometry, bins, lists): the
+  // allocator's totals before and after.
+  const large::Counters before = large::counters();
   state.arenaFor(threads).execute([&] {
     Stopwatch clock;
     const bool gouraud = contains(settings.variants, ShadingVariant::Gouraud);
@@ -385,6 +389,10 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
     // A cancellation during the last pass left tiles unshaded.
     if (cancelled()) failure = cancelledError();
   });
+  const large::Counters after = large::counters();
+  st.alloc_bytes = after.bytes - before.bytes;
+  st.alloc_ms =
+      double((after.alloc_ns - before.alloc_ns) + (after.touch_ns - before.touch_ns)) * 1e-6;
   return failure;
 }
 

@@ -98,7 +98,13 @@ struct RenderStats {
   double culling_ms = 0;  // tile bounds + light lists, part of lighting_ms
   // Allocating and first-touching this frame's large buffers (G-buffer
   // planes, geometry, bins, light lists, images); 0 when all were reused.
+  // Part of the stage times above (each stage allocates what it fills);
+  // first touches inside parallel tasks add up over the threads.
   double alloc_ms = 0;
+  // Bytes of large buffers (64 KiB and up, core/huge_pages.h) allocated
+  // during the frame: 0 on a frame that reused everything. Counted for the
+  // whole process, so a render on another Renderer at the same time adds its own.
+  uint64_t alloc_bytes = 0;
   int light_list_builds = 0;  // times the light lists were built (once per frame at most)
   uint64_t light_pixel_evaluations = 0;
   double lights_per_pixel = 0;  // average over covered pixels
