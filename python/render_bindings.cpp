@@ -19,7 +19,6 @@
 #include <string>
 #include <vector>
 
-#include <sys/mman.h>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -121,31 +120,20 @@ py::array planeView(const py::object& owner, const T* data, int height, int widt
   return a;
 }
 
-// Memory for an interleaved array: 2 MiB aligned and marked for transparent
-// huge pages when large, as Tessera's planes are (<tessera/plane.h>): on the
-// virtual machines we measure on, faulting 33 MB in 4 KiB pages costs more
-// than the copy itself.
-float* allocateInterleaved(size_t bytes) {
-  constexpr size_t kHuge = size_t(2) << 20;
-  const bool huge = bytes >= kHuge;
-  const size_t align = huge ? kHuge : 64;
-  void* p = std::aligned_alloc(align, (bytes + align - 1) / align * align);
-  if (!p) throw std::bad_alloc();
-#ifdef MADV_HUGEPAGE
-  if (huge) madvise(p, bytes, MADV_HUGEPAGE);
-#endif
-  return static_cast<float*>(p);
-}
-
 // H x W x C float32, the planes interleaved (one copy, in parallel, GIL
 // released), read-only like the views; the array owns its memory.
 py::array interleave(const std::vector<const float*>& planes, int height, int width) {
   const size_t c = planes.size();
-  const size_t bytes = size_t(height) * size_t(width) * c * sizeof(float);
-  float* dst = allocateInterleaved(std::max<size_t>(bytes, 1));
-  py::capsule owner(dst, [](void* p) { std::free(p); });
+  // A Plane's memory: the library's large-buffer allocator (huge pages, first
+  // touched in parallel; <tessera/plane.h>), which on the virtual machines we
+  // measure on faults 33 MB in far less time than the copy itself.
+  auto* storage = new tessera::Plane<float>();
+  py::capsule owner(storage, [](void* p) { delete static_cast<tessera::Plane<float>*>(p); });
+  float* dst = nullptr;
   {
     py::gil_scoped_release release;
+    storage->resizeUninitialized(std::max<size_t>(size_t(height) * size_t(width) * c, 1));
+    dst = storage->data();
     tbb::parallel_for(0, height, [&](int y) {
       const size_t row = size_t(y) * size_t(width);
       float* d = dst + row * c;
