@@ -16,6 +16,7 @@ add_executable(tessera_tests
   test_gltf_loader.cpp
   test_json_reader.cpp
   test_image_output.cpp
+  test_large_buffers.cpp
   test_light_count_output.cpp
   test_light_culling.cpp
   test_light_terms.cpp
