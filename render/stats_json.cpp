@@ -39,6 +39,7 @@ std::string statsJson(const RenderStats& s, const StageTimings& t,
   j["lighting_kernel"] = s.kernel;
   j["light_pixel_evaluations"] = s.light_pixel_evaluations;
   j["lights_per_pixel"] = s.lights_per_pixel;
+  j["alloc_bytes"] = s.alloc_bytes;  // large buffers allocated by the frame (0 when reused)
   j["timings_ms"] = {{"load", t.load},
                      {"gbuffer", s.gbuffer_ms},
                      {"lighting", s.lighting_ms},
