@@ -17,8 +17,11 @@
 //            later frame of a sequence costs
 // Counters (ms per frame, from Frame::stats): gbuffer_ms (vertex stage +
 // bin + raster and resolve), vertex_ms, bin_ms, raster_ms, lighting_ms
-// (culling included), cull_ms; the benchmark's own time is the whole
-// Renderer::render call.
+// (culling included), cull_ms, alloc_ms (allocating and first touching the
+// large buffers, part of the stages) and alloc_MB; the benchmark's own time
+// is the whole Renderer::render call. A First iteration frees its Renderer
+// and Frame; the allocator unmaps what they held (all but the last 8 MiB
+// slab of small blocks), so the next iteration faults its memory in afresh.
 //
 //   build/bench/tessera_bench_frame --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <cstdlib>
@@ -46,8 +49,11 @@ RenderSettings frameSettings() {
 }
 
 struct Totals {
-  double gbuffer = 0, vertex = 0, bin = 0, raster = 0, lighting = 0, cull = 0;
+  double gbuffer = 0, vertex = 0, bin = 0, raster = 0, lighting = 0, cull = 0, alloc = 0;
+  double alloc_mb = 0;
   void add(const RenderStats& st) {
+    alloc += st.alloc_ms;
+    alloc_mb += double(st.alloc_bytes) / double(1 << 20);
     gbuffer += st.gbuffer_ms;
     vertex += st.vertex_ms;
     bin += st.bin_ms;
@@ -63,6 +69,8 @@ struct Totals {
     state.counters["raster_ms"] = raster / n;
     state.counters["lighting_ms"] = lighting / n;
     state.counters["cull_ms"] = cull / n;
+    state.counters["alloc_ms"] = alloc / n;
+    state.counters["alloc_MB"] = alloc_mb / n;
     state.counters["triangles/s"] = benchmark::Counter(
         double(last.triangles_in), benchmark::Counter::kIsIterationInvariantRate);
     state.SetLabel(last.kernel);
