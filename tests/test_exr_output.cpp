@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir_test.h"
 #include <tessera/gltf.h>
 #include <tessera/image_output.h>
 #include <tessera/output.h>
@@ -33,21 +34,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class ExrOutput : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("tessera-" + std::string(info->test_suite_name()) + "-" +
-                                        info->name() + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
-};
+using ExrOutput = TempDirTest;
 
 // A channel as OpenEXR reads it: its type in the file and every pixel of the
 // data window converted to float by OpenEXR (exact for half and float).

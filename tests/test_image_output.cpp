@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir_test.h"
 #include "output/atomic_file.h"
 #include <tessera/image_output.h>
 #include <tessera/output.h>
@@ -39,23 +40,6 @@ namespace fs = std::filesystem;
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
 
-// A fresh folder per test (name and pid keep parallel runs apart).
-class TempDirTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("tessera-" + std::string(info->test_suite_name()) + "-" +
-                                        info->name() + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
-  fs::path dir_;
-};
 
 using ImageOutputExr = TempDirTest;
 using ImageOutputPng = TempDirTest;

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir_test.h"
 #include "output/srgb_quantize.h"
 #include <tessera/image_output.h>
 
@@ -26,21 +27,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class PngEncoder : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("tessera-" + std::string(info->test_suite_name()) + "-" +
-                                        info->name() + "-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
-};
+using PngEncoder = TempDirTest;
 
 std::string readBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
