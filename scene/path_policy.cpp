@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <cstdio>
+#include <cstdint>
+#include <memory>
 #include <system_error>
 
 namespace tessera {
@@ -82,7 +84,8 @@ Expected<fs::path> PathPolicy::resolve(const std::string& uri) const {
   return target;
 }
 
-Expected<std::vector<unsigned char>> readFileLimited(const fs::path& path, uint64_t max_bytes) {
+Expected<size_t> readFileInto(const fs::path& path, uint64_t max_bytes,
+                              const std::function<unsigned char*(size_t)>& allocate) {
   auto fail = [&](ErrorKind kind, const std::string& problem) {
     return makeError(kind, path.string() + ": " + problem);
   };
@@ -95,17 +98,30 @@ Expected<std::vector<unsigned char>> readFileLimited(const fs::path& path, uint6
   if (size > max_bytes)
     return fail(ErrorKind::Resource, "is " + std::to_string(size) + " bytes, over the limit of " +
                                          std::to_string(max_bytes) + " bytes");
+  // Room for a caller that rounds the size up to its page size.
+  if (size > SIZE_MAX / 2) return fail(ErrorKind::Resource, "too large to hold");
 
-  std::FILE* f = std::fopen(path.c_str(), "rb");
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (f == nullptr) return fail(ErrorKind::Scene, "cannot open the file");
-  std::vector<unsigned char> bytes(static_cast<size_t>(size));
-  const size_t got = bytes.empty() ? 0 : std::fread(bytes.data(), 1, bytes.size(), f);
+  const size_t n = static_cast<size_t>(size);
+  unsigned char* data = allocate(n);
+  const size_t got = n == 0 ? 0 : std::fread(data, 1, n, f.get());
   // One more byte tells whether the file grew since it was measured.
-  const bool grew = std::fgetc(f) != EOF;
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed || got != bytes.size()) return fail(ErrorKind::Scene, "read error");
+  const bool grew = std::fgetc(f.get()) != EOF;
+  const bool failed = std::ferror(f.get()) != 0;
+  f.reset();
+  if (failed || got != n) return fail(ErrorKind::Scene, "read error");
   if (grew) return fail(ErrorKind::Scene, "changed size while it was read");
+  return n;
+}
+
+Expected<std::vector<unsigned char>> readFileLimited(const fs::path& path, uint64_t max_bytes) {
+  std::vector<unsigned char> bytes;
+  Expected<size_t> read = readFileInto(path, max_bytes, [&](size_t n) {
+    bytes.resize(n);
+    return bytes.data();
+  });
+  if (!read) return read.error();
   return bytes;
 }
 

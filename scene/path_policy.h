@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,5 +45,11 @@ class PathPolicy {
 // ErrorKind::Resource (larger than max_bytes), "<path>: <problem>".
 Expected<std::vector<unsigned char>> readFileLimited(const std::filesystem::path& path,
                                                      uint64_t max_bytes);
+
+// readFileLimited's checks and errors, reading into the memory that
+// `allocate(size)` returns (called once, after the checks; it may return
+// null only for size 0, and may throw std::bad_alloc). Returns the size.
+Expected<size_t> readFileInto(const std::filesystem::path& path, uint64_t max_bytes,
+                              const std::function<unsigned char*(size_t)>& allocate);
 
 }  // namespace tessera
