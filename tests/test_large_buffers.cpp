@@ -21,6 +21,7 @@
 #include <tessera/gltf.h>
 #include <tessera/renderer.h>
 
+#include "frame_equality.h"
 #include "core/huge_pages.h"
 #include "core/large_array.h"
 
@@ -247,39 +248,6 @@ TEST(Plane, FreshZerosAreZeroAndRefillsRefill) {
   bool all = true;
   for (float f : p) all = all && f == -1.0f;
   EXPECT_TRUE(all);
-}
-
-template <class T>
-bool samePlane(const Plane<T>& a, const Plane<T>& b) {
-  return a.size() == b.size() &&
-         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-bool samePlane3(const Plane3& a, const Plane3& b) {
-  return samePlane(a.x, b.x) && samePlane(a.y, b.y) && samePlane(a.z, b.z);
-}
-
-void expectSameFrame(const Frame& got, const Frame& want, const std::string& what) {
-  const GBuffer& g = got.gbuffer;
-  const GBuffer& w = want.gbuffer;
-  ASSERT_EQ(g.width, w.width) << what;
-  ASSERT_EQ(g.height, w.height) << what;
-  EXPECT_TRUE(samePlane(g.depth, w.depth)) << what;
-  EXPECT_TRUE(samePlane(g.visibility, w.visibility)) << what;
-  EXPECT_TRUE(samePlane(g.view_depth, w.view_depth)) << what;
-  for (auto [a, b] : {std::pair{&g.position, &w.position}, {&g.normal, &w.normal},
-                      {&g.ka, &w.ka}, {&g.kd, &w.kd}, {&g.ks, &w.ks}, {&g.ke, &w.ke},
-                      {&g.gouraud, &w.gouraud}})
-    EXPECT_TRUE(samePlane3(*a, *b)) << what;
-  EXPECT_TRUE(samePlane(g.shininess, w.shininess)) << what;
-  EXPECT_TRUE(samePlane(got.light_count, want.light_count)) << what;
-  ASSERT_EQ(got.images.size(), want.images.size()) << what;
-  for (size_t i = 0; i < got.images.size(); ++i) {
-    const RgbaImage& a = got.images[i].image;
-    const RgbaImage& b = want.images[i].image;
-    EXPECT_TRUE(samePlane(a.r, b.r) && samePlane(a.g, b.g) && samePlane(a.b, b.b) &&
-                samePlane(a.a, b.a))
-        << what << ": image " << i;
-  }
 }
 
 // The default scene with 600 point lights (several light chunks) and every

@@ -13,6 +13,7 @@
 #include <tessera/gltf.h>
 #include <tessera/renderer.h>
 
+#include "frame_equality.h"
 #include "random_triangles.h"
 #include "sanitized.h"
 
@@ -20,46 +21,6 @@ namespace tessera {
 namespace {
 
 const char* kRoom = TESSERA_SOURCE_DIR "/assets/default/room.gltf";
-
-template <class T>
-bool samePlane(const Plane<T>& a, const Plane<T>& b) {
-  // memcmp may not be handed the null data of empty planes.
-  return a.size() == b.size() &&
-         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
-bool samePlane3(const Plane3& a, const Plane3& b) {
-  return samePlane(a.x, b.x) && samePlane(a.y, b.y) && samePlane(a.z, b.z);
-}
-
-// Every plane of the G-buffer, every variant's image and the light counts.
-void expectSameFrame(const Frame& got, const Frame& want, const std::string& what) {
-  const GBuffer& g = got.gbuffer;
-  const GBuffer& w = want.gbuffer;
-  ASSERT_EQ(g.width, w.width) << what;
-  ASSERT_EQ(g.height, w.height) << what;
-  EXPECT_TRUE(samePlane(g.depth, w.depth)) << what << ": depth";
-  EXPECT_TRUE(samePlane(g.visibility, w.visibility)) << what << ": visibility";
-  EXPECT_TRUE(samePlane(g.view_depth, w.view_depth)) << what << ": view depth";
-  EXPECT_TRUE(samePlane3(g.position, w.position)) << what << ": position";
-  EXPECT_TRUE(samePlane3(g.normal, w.normal)) << what << ": normal";
-  EXPECT_TRUE(samePlane3(g.ka, w.ka)) << what << ": ka";
-  EXPECT_TRUE(samePlane3(g.kd, w.kd)) << what << ": kd";
-  EXPECT_TRUE(samePlane3(g.ks, w.ks)) << what << ": ks";
-  EXPECT_TRUE(samePlane3(g.ke, w.ke)) << what << ": ke";
-  EXPECT_TRUE(samePlane(g.shininess, w.shininess)) << what << ": shininess";
-  EXPECT_TRUE(samePlane(got.light_count, want.light_count)) << what << ": light count";
-  ASSERT_EQ(got.images.size(), want.images.size()) << what;
-  for (size_t i = 0; i < got.images.size(); ++i) {
-    const RgbaImage& a = got.images[i].image;
-    const RgbaImage& b = want.images[i].image;
-    const std::string name = what + ": " + std::string(variantName(want.images[i].variant));
-    EXPECT_EQ(got.images[i].variant, want.images[i].variant) << name;
-    EXPECT_TRUE(samePlane(a.r, b.r) && samePlane(a.g, b.g) && samePlane(a.b, b.b) &&
-                samePlane(a.a, b.a))
-        << name;
-  }
-}
 
 Frame freshRender(const Scene& scene, const RenderSettings& settings) {
   Expected<Frame> frame = render(scene, settings);
@@ -447,7 +408,9 @@ TEST(Renderer, ARegionEqualsTheFullFrameInsideItAndIsEmptyOutside) {
       }
       EXPECT_EQ(mismatches, 0u) << what;
       EXPECT_EQ(outside_nonempty, 0u) << what;
-      if (r.width() > 10) EXPECT_GT(inside_covered, size_t(r.width() * r.height() / 2)) << what;
+      if (r.width() > 10) {
+        EXPECT_GT(inside_covered, size_t(r.width() * r.height() / 2)) << what;
+      }
     }
   }
   s.region = PixelRect{0, 0, 212, 10};  // past the right edge
