@@ -39,22 +39,31 @@ void writePixel(RgbaImage& out, size_t p, const Vec3& c) {
   out.a[p] = 1.0f;
 }
 
-// Per-thread scratch of the SIMD path: a tile's inputs and outputs.
+// The shading step walks the image in bands of this many rows: each
+// plane's band (30 KB at 1080p) is touched front to back, then the band's
+// part of every tile in the row of tiles is shaded with the tile's list.
+// Twenty planes' bands, 600 KB, stay in L2 until their tiles read them.
+constexpr int kBandRows = 4;
+
+// Neighbouring tiles of a row with the same light list (the 1-light frame:
+// all the tiles the light reaches, and all the others) are shaded as one
+// span of up to this many pixels' width: one gather, kernel call, compose
+// and row write for up to 16 tiles instead of one each. Each pixel's sum
+// depends only on its own inputs and the list, so the image is the same.
+constexpr int kMaxSpanWidth = kMaxTilePixels / kBandRows;
+static_assert(kMaxSpanWidth >= kMaxTileSide);
+
+// Per-thread scratch of the SIMD path: a span's inputs and outputs.
 struct TileScratch {
   TileShadingInput in;
   TileShadingOutput out;
-  TileMaterial material;
   TileColour colour;
-  // The tile's covered pixels as runs along its rows: image index, scratch
-  // index, length. Covered pixels mostly come in whole tile rows, so the
-  // gather and the write-back are row copies, not pixel-by-pixel moves.
-  struct Run {
-    size_t image;
-    int slot, length;
-  };
-  Run runs[kMaxTilePixels];
-  // One image row of the tile as it is written: R, G, B, A, light count.
-  alignas(64) float row[5][kMaxTileSide];
+  // The tile's covered pixels as runs along its rows. Covered pixels mostly
+  // come in whole tile rows, so the gather and the write-back move whole
+  // vectors and rows, not single pixels.
+  TileRun runs[kMaxTilePixels];
+  // One image row of the span as it is written: R, G, B, A, light count.
+  alignas(64) float row[5][kMaxSpanWidth];
 };
 
 // The calling thread's scratch, kept for the thread's life: allocated per
@@ -76,12 +85,7 @@ inline void copyFloats(float* dst, const float* src, int length) {
   }
 }
 
-inline void copyRun(const Plane<float>& plane, size_t p, int length, float* dst) {
-  copyFloats(dst, plane.data() + p, length);
-}
-
-// The float planes the shading step gathers (visibility aside), in the
-// order of TileShadingInput and TileMaterial.
+// The float planes the shading step reads (visibility aside).
 constexpr int kGatheredPlanes = 19;
 void gatheredPlanes(const GBuffer& gb, const float* (&planes)[kGatheredPlanes]) {
   int k = 0;
@@ -93,11 +97,22 @@ void gatheredPlanes(const GBuffer& gb, const float* (&planes)[kGatheredPlanes]) 
   planes[k] = gb.shininess.data();
 }
 
-// The shading step walks the image in bands of this many rows: each
-// plane's band (30 KB at 1080p) is touched front to back, then the band's
-// part of every tile in the row of tiles is shaded with the tile's list.
-// Twenty planes' bands, 600 KB, stay in L2 until their tiles read them.
-constexpr int kBandRows = 4;
+TilePlanes tilePlanes(const GBuffer& gb) {
+  const auto xyz = [](const Plane3& p, const float* (&dst)[3]) {
+    dst[0] = p.x.data();
+    dst[1] = p.y.data();
+    dst[2] = p.z.data();
+  };
+  TilePlanes t;
+  xyz(gb.position, t.position);
+  xyz(gb.normal, t.normal);
+  t.shininess = gb.shininess.data();
+  xyz(gb.ka, t.ka);
+  xyz(gb.kd, t.kd);
+  xyz(gb.ks, t.ks);
+  xyz(gb.ke, t.ke);
+  return t;
+}
 
 struct TileRect {
   int x0, y0, x1, y1;
@@ -118,6 +133,14 @@ uint32_t touchBand(const GBuffer& gb, const float* const (&planes)[kGatheredPlan
   return sum;
 }
 
+// Whether tiles a and b have the same light list.
+bool sameList(const TileLightLists& lists, int a, int b) {
+  const size_t n = lists.count(a);
+  if (lists.count(b) != n) return false;
+  const uint32_t *la = lists.begin(a), *lb = lists.begin(b);
+  return la == lb || n == 0 || std::memcmp(la, lb, n * sizeof(uint32_t)) == 0;
+}
+
 // Writes the tile's image rows (and light-count rows): the covered pixels'
 // colours, A = 1 and the list length; transparent black and 0 elsewhere.
 void writeTile(const GBuffer& gb, const TileRect& t, TileScratch& s, int run_count, size_t count,
@@ -127,7 +150,7 @@ void writeTile(const GBuffer& gb, const TileRect& t, TileScratch& s, int run_cou
                             light_count ? light_count->data() : nullptr};
   const int channels = light_count ? 5 : 4;
   const float* const colour[3] = {s.colour.r, s.colour.g, s.colour.b};
-  float (&row)[5][kMaxTileSide] = s.row;
+  float (&row)[5][kMaxSpanWidth] = s.row;
   int r = 0;
   for (int y = t.y0; y < t.y1; ++y) {
     const size_t p = gb.index(t.x0, y);
@@ -145,7 +168,7 @@ void writeTile(const GBuffer& gb, const TileRect& t, TileScratch& s, int run_cou
     }
     for (int c = 0; c < channels; ++c) std::fill_n(row[c], w, 0.0f);
     for (; r < run_count && s.runs[r].image < p + size_t(w); ++r) {
-      const TileScratch::Run& run = s.runs[r];
+      const TileRun& run = s.runs[r];
       const int x = int(run.image - p);
       for (int c = 0; c < 3; ++c) copyFloats(row[c] + x, colour[c] + run.slot, run.length);
       std::fill_n(row[3] + x, run.length, 1.0f);
@@ -157,8 +180,9 @@ void writeTile(const GBuffer& gb, const TileRect& t, TileScratch& s, int run_cou
 
 // Shades one tile with the SIMD kernels and writes every pixel of it
 // (background: transparent black, no lights). Returns the covered pixels.
-uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const LightSet& lights,
-                       const LightSoA& soa, const ShadingSettings& settings, bool toon,
+uint64_t shadeTileSimd(const GBuffer& gb, const TilePlanes& planes, const FrameCamera& camera,
+                       const LightSet& lights, const LightSoA& soa,
+                       const ShadingSettings& settings, bool toon,
                        const LightingOptions& options, const TileRect& t, const uint32_t* ids,
                        size_t count, TileScratch& s, RgbaImage& out,
                        Plane<float>* light_count) {
@@ -173,7 +197,7 @@ uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const Light
       }
       int end = x + 1;
       while (end < t.x1 && isCovered(vis[end])) ++end;
-      s.runs[run_count++] = TileScratch::Run{row + size_t(x), n, end - x};
+      s.runs[run_count++] = TileRun{row + size_t(x), n, end - x};
       n += end - x;
       x = end;
     }
@@ -183,60 +207,21 @@ uint64_t shadeTileSimd(const GBuffer& gb, const FrameCamera& camera, const Light
     return 0;
   }
 
-  // Gather the covered pixels, padded to a whole number of widest vectors.
+  // Gather the covered pixels' inputs, padded to a whole number of widest
+  // vectors, straight from the planes (vector moves in the kernel's ISA).
   const float alpha_scale =
       settings.specular == SpecularModel::BlinnPhong ? settings.blinn_scale : 1.0f;
   TileShadingInput& in = s.in;
-  TileMaterial& m = s.material;
-  for (int r = 0; r < run_count; ++r) {
-    const TileScratch::Run& run = s.runs[r];
-    const size_t p = run.image;
-    const int k = run.slot, len = run.length;
-    copyRun(gb.position.x, p, len, in.px + k);
-    copyRun(gb.position.y, p, len, in.py + k);
-    copyRun(gb.position.z, p, len, in.pz + k);
-    copyRun(gb.normal.x, p, len, in.nx + k);
-    copyRun(gb.normal.y, p, len, in.ny + k);
-    copyRun(gb.normal.z, p, len, in.nz + k);
-    copyRun(gb.ka.x, p, len, m.ka_r + k);
-    copyRun(gb.ka.y, p, len, m.ka_g + k);
-    copyRun(gb.ka.z, p, len, m.ka_b + k);
-    copyRun(gb.kd.x, p, len, m.kd_r + k);
-    copyRun(gb.kd.y, p, len, m.kd_g + k);
-    copyRun(gb.kd.z, p, len, m.kd_b + k);
-    copyRun(gb.ks.x, p, len, m.ks_r + k);
-    copyRun(gb.ks.y, p, len, m.ks_g + k);
-    copyRun(gb.ks.z, p, len, m.ks_b + k);
-    copyRun(gb.ke.x, p, len, m.ke_r + k);
-    copyRun(gb.ke.y, p, len, m.ke_g + k);
-    copyRun(gb.ke.z, p, len, m.ke_b + k);
-    const float* const shininess = gb.shininess.data() + p;
-    for (int i = 0; i < len; ++i) in.alpha[k + i] = alpha_scale * shininess[i];
-  }
-  const int padded = (n + kTileBlock - 1) / kTileBlock * kTileBlock;
-  for (int i = n; i < padded; ++i) {  // inert lanes: finite values, results unused
-    in.px[i] = in.py[i] = in.pz[i] = 0.0f;
-    in.nx[i] = in.ny[i] = 0.0f;
-    in.nz[i] = 1.0f;
-    in.alpha[i] = 1.0f;
-    m.ka_r[i] = m.ka_g[i] = m.ka_b[i] = m.kd_r[i] = m.kd_g[i] = m.kd_b[i] = 0.0f;
-    m.ks_r[i] = m.ks_g[i] = m.ks_b[i] = m.ke_r[i] = m.ke_g[i] = m.ke_b[i] = 0.0f;
-  }
-  in.count = padded;
-  if (camera.camera.projection == ProjectionType::Orthographic) {
-    const Vec3 v = -camera.forward;
-    std::fill_n(in.vx, padded, v.x);
-    std::fill_n(in.vy, padded, v.y);
-    std::fill_n(in.vz, padded, v.z);
-  } else {
-    const float eye[3] = {camera.eye.x, camera.eye.y, camera.eye.z};
-    tileViewVectors(options.isa, eye, in);
-  }
+  const bool ortho = camera.camera.projection == ProjectionType::Orthographic;
+  const Vec3 v = -camera.forward;
+  const float eye[3] = {camera.eye.x, camera.eye.y, camera.eye.z}, view[3] = {v.x, v.y, v.z};
+  gatherTileInputs(options.isa, planes, s.runs, run_count, n, alpha_scale,
+                   ortho ? nullptr : eye, view, in);
   const KernelOptions ko{settings.specular, lights.ambient_mode == AmbientMode::OpenGL, toon,
                          settings.toon.bands, settings.toon.specular_threshold};
   shadeTileKernel(options.isa, ko, in, soa, ids, count, s.out);
   const float ambient[3] = {lights.ambient.x, lights.ambient.y, lights.ambient.z};
-  composeTile(options.isa, ambient, m, s.out, padded, s.colour);
+  composeTileRuns(options.isa, ambient, planes, s.runs, run_count, s.out, s.colour);
   writeTile(gb, t, s, run_count, count, out, light_count);
   return uint64_t(n);
 }
@@ -289,6 +274,8 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
   if (options.path == LightingPath::Simd) {
     const float* planes[kGatheredPlanes];
     gatheredPlanes(gb, planes);
+    const TilePlanes tile_planes = tilePlanes(gb);
+    const int span_tiles = std::max(1, kMaxSpanWidth / grid.tile);
     // One task per row of tiles, walked band by band: a band's lines are
     // touched (loaded in memory order), then its part of every tile shaded.
     // (Touching the next band while shading this one measured the same.)
@@ -303,16 +290,20 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
         if (cancel && cancel->load(std::memory_order_relaxed)) break;
         const int band_end = std::min(y1, band + kBandRows);
         sum += touchBand(gb, planes, band, band_end);
-        for (int tx = 0; tx < grid.tiles_x; ++tx) {
+        for (int tx = 0; tx < grid.tiles_x;) {
           const int tile = ty * grid.tiles_x + tx;
-          const int x0 = tx * grid.tile;
-          const TileRect t{x0, band, std::min(gb.width, x0 + grid.tile), band_end};
+          int end = tx + 1;  // the span: tx and the next tiles with the same list
+          while (end < grid.tiles_x && end - tx < span_tiles &&
+                 sameList(lists, tile, ty * grid.tiles_x + end))
+            ++end;
+          const TileRect t{tx * grid.tile, band, std::min(gb.width, end * grid.tile), band_end};
           const size_t count = lists.count(tile);
           const uint64_t band_covered =
-              shadeTileSimd(gb, camera, lights, soa, settings, toon, options, t,
+              shadeTileSimd(gb, tile_planes, camera, lights, soa, settings, toon, options, t,
                             lists.begin(tile), count, scratch, out, light_count);
           row_covered += band_covered;
           row_evaluations += band_covered * count;
+          tx = end;
         }
       }
       streamFence();  // the image's streaming stores, before the task ends

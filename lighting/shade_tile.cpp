@@ -10,6 +10,10 @@ namespace tessera {
   void viewVectors(const float*, TileShadingInput&);                                        \
   void compose(const float*, const TileMaterial&, const TileShadingOutput&, int,            \
                TileColour&);                                                                \
+  void gatherInputs(const TilePlanes&, const TileRun*, int, int, float, const float*,       \
+                    const float*, TileShadingInput&);                                       \
+  void composeRuns(const float*, const TilePlanes&, const TileRun*, int,                    \
+                   const TileShadingOutput&, TileColour&);                                  \
   }
 TESSERA_DECLARE_KERNEL(kernel_scalar)
 #if TESSERA_HAVE_AVX2
@@ -65,6 +69,46 @@ void composeTile(KernelIsa isa, const float ambient[3], const TileMaterial& m,
     case KernelIsa::Avx2: kernel_avx2::compose(ambient, m, sums, count, colour); return;
 #endif
     default: kernel_scalar::compose(ambient, m, sums, count, colour); return;
+  }
+}
+
+void gatherTileInputs(KernelIsa isa, const TilePlanes& planes, const TileRun* runs,
+                      int run_count, int n, float alpha_scale, const float* eye,
+                      const float view[3], TileShadingInput& in) {
+  switch (isa) {
+#if TESSERA_HAVE_AVX512
+    case KernelIsa::Avx512:
+      kernel_avx512::gatherInputs(planes, runs, run_count, n, alpha_scale, eye, view, in);
+      return;
+#endif
+#if TESSERA_HAVE_AVX2
+    case KernelIsa::Avx2:
+      kernel_avx2::gatherInputs(planes, runs, run_count, n, alpha_scale, eye, view, in);
+      return;
+#endif
+    default:
+      kernel_scalar::gatherInputs(planes, runs, run_count, n, alpha_scale, eye, view, in);
+      return;
+  }
+}
+
+void composeTileRuns(KernelIsa isa, const float ambient[3], const TilePlanes& planes,
+                     const TileRun* runs, int run_count, const TileShadingOutput& sums,
+                     TileColour& colour) {
+  switch (isa) {
+#if TESSERA_HAVE_AVX512
+    case KernelIsa::Avx512:
+      kernel_avx512::composeRuns(ambient, planes, runs, run_count, sums, colour);
+      return;
+#endif
+#if TESSERA_HAVE_AVX2
+    case KernelIsa::Avx2:
+      kernel_avx2::composeRuns(ambient, planes, runs, run_count, sums, colour);
+      return;
+#endif
+    default:
+      kernel_scalar::composeRuns(ambient, planes, runs, run_count, sums, colour);
+      return;
   }
 }
 

@@ -90,4 +90,45 @@ void tileViewVectors(KernelIsa isa, const float eye[3], TileShadingInput& in);
 void composeTile(KernelIsa isa, const float ambient[3], const TileMaterial& m,
                  const TileShadingOutput& sums, int count, TileColour& colour);
 
+// --- Straight from the G-buffer planes ---------------------------------------
+// The pass's tiles read the planes where they lie: a tile's covered pixels
+// as runs along its image rows, each moved in whole vectors (masked at a
+// run's end) by the kernel translation unit. The scratch holds only what the
+// light loop re-reads (positions, normals, view vectors, exponents); the
+// materials are read once, by the compose, from the planes themselves.
+
+// Covered pixels image[0, length) of one image row, at scratch slots
+// slot[0, length).
+struct TileRun {
+  size_t image;
+  int slot, length;
+};
+
+// The planes of the G-buffer the tile kernels read, indexed by image pixel.
+struct TilePlanes {
+  const float* position[3];
+  const float* normal[3];
+  const float* shininess;
+  const float* ka[3];
+  const float* kd[3];
+  const float* ks[3];
+  const float* ke[3];
+};
+
+// Fills in for the runs' pixels (n of them): position, normal and
+// alpha = alpha_scale * shininess at their slots, inert pixels (as
+// composeTile's callers pad) up to a multiple of kTileBlock, in.count, and
+// the view vectors: towards eye[3], or the constant `view` where eye is null
+// (an orthographic camera). The same values, bit for bit, as copying the
+// planes into in and calling tileViewVectors.
+void gatherTileInputs(KernelIsa isa, const TilePlanes& planes, const TileRun* runs,
+                      int run_count, int n, float alpha_scale, const float* eye,
+                      const float view[3], TileShadingInput& in);
+
+// composeTile at the runs' slots, the materials read from the planes at the
+// runs' image pixels (the same bits as gathering them into a TileMaterial).
+void composeTileRuns(KernelIsa isa, const float ambient[3], const TilePlanes& planes,
+                     const TileRun* runs, int run_count, const TileShadingOutput& sums,
+                     TileColour& colour);
+
 }  // namespace tessera

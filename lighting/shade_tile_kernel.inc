@@ -257,4 +257,74 @@ void compose(const float* ambient, const TileMaterial& m, const TileShadingOutpu
   }
 }
 
+// Mask bits of a vector's first m lanes (m <= V::kWidth <= 16).
+inline uint32_t firstLanes(int m) { return (1u << m) - 1u; }
+
+void gatherInputs(const TilePlanes& planes, const TileRun* runs, int run_count, int n,
+                  float alpha_scale, const float* eye, const float* view, TileShadingInput& in) {
+  using F = typename V::F;
+  const F scale = V::set1(alpha_scale);
+  float* const dst[6] = {in.px, in.py, in.pz, in.nx, in.ny, in.nz};
+  const float* const src[6] = {planes.position[0], planes.position[1], planes.position[2],
+                               planes.normal[0],   planes.normal[1],   planes.normal[2]};
+  for (int r = 0; r < run_count; ++r) {
+    const TileRun& run = runs[r];
+    for (int i = 0; i < run.length; i += V::kWidth) {
+      const int lanes = run.length - i < V::kWidth ? run.length - i : V::kWidth;
+      const uint32_t bits = firstLanes(lanes);
+      const size_t p = run.image + size_t(i);
+      const int k = run.slot + i;
+      for (int c = 0; c < 6; ++c) V::storeMasked(dst[c] + k, bits, V::loadMasked(src[c] + p, bits));
+      V::storeMasked(in.alpha + k, bits, scale * V::loadMasked(planes.shininess + p, bits));
+    }
+  }
+  const int padded = (n + kTileBlock - 1) / kTileBlock * kTileBlock;
+  for (int i = n; i < padded; ++i) {  // inert lanes: finite values, results unused
+    in.px[i] = in.py[i] = in.pz[i] = 0.0f;
+    in.nx[i] = in.ny[i] = 0.0f;
+    in.nz[i] = 1.0f;
+    in.alpha[i] = 1.0f;
+  }
+  in.count = padded;
+  if (eye != nullptr) {
+    viewVectors(eye, in);
+  } else {
+    const F vx = V::set1(view[0]), vy = V::set1(view[1]), vz = V::set1(view[2]);
+    for (int i = 0; i < padded; i += V::kWidth) {
+      V::store(in.vx + i, vx);
+      V::store(in.vy + i, vy);
+      V::store(in.vz + i, vz);
+    }
+  }
+}
+
+void composeRuns(const float* ambient, const TilePlanes& planes, const TileRun* runs,
+                 int run_count, const TileShadingOutput& o, TileColour& c) {
+  using F = typename V::F;
+  const F la[3] = {V::set1(ambient[0]), V::set1(ambient[1]), V::set1(ambient[2])};
+  const float* const d[3] = {o.d_r, o.d_g, o.d_b};
+  const float* const s[3] = {o.s_r, o.s_g, o.s_b};
+  const float* const a[3] = {o.a_r, o.a_g, o.a_b};
+  float* const colour[3] = {c.r, c.g, c.b};
+  for (int r = 0; r < run_count; ++r) {
+    const TileRun& run = runs[r];
+    for (int i = 0; i < run.length; i += V::kWidth) {
+      const int lanes = run.length - i < V::kWidth ? run.length - i : V::kWidth;
+      const uint32_t bits = firstLanes(lanes);
+      const size_t p = run.image + size_t(i);
+      const int k = run.slot + i;
+      for (int ch = 0; ch < 3; ++ch) {  // compose()'s sum, channel by channel
+        const F ka = V::loadMasked(planes.ka[ch] + p, bits);
+        const F kd = V::loadMasked(planes.kd[ch] + p, bits);
+        const F ks = V::loadMasked(planes.ks[ch] + p, bits);
+        const F ke = V::loadMasked(planes.ke[ch] + p, bits);
+        V::storeMasked(colour[ch] + k, bits,
+                       V::fma(ks, V::loadMasked(s[ch] + k, bits),
+                              V::fma(kd, V::loadMasked(d[ch] + k, bits),
+                                     V::fma(ka, la[ch] + V::loadMasked(a[ch] + k, bits), ke))));
+      }
+    }
+  }
+}
+
 }  // namespace tessera::TESSERA_KERNEL_NS

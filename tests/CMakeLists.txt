@@ -36,6 +36,7 @@ add_executable(tessera_tests
   test_textures.cpp
   test_texture_sampling_simd.cpp
   test_tile_bounds.cpp
+  test_tile_gather.cpp
   test_toon_kernel.cpp
   test_tonemap.cpp
   test_reference_determinism.cpp
