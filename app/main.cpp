@@ -27,6 +27,7 @@
 #include "app/frames.h"
 #include "app/json_line.h"
 #include "app/progress.h"
+#include "app/run_beside.h"
 #include "app/signals.h"
 
 namespace {
@@ -355,35 +356,40 @@ int runRender(const tessera::cli::RenderOptions& options) {
     const std::optional<PixelRect> data_window =
         settings.region ? std::optional<PixelRect>(frame->region) : std::nullopt;
 
+    // The frame's files go in place together, once all are written
+    // (PendingFiles). The EXRs are written on a thread of their own while
+    // this one encodes the PNGs: the EXR writer mostly waits on the kernel
+    // and the disk (copying 33 MB and syncing it), the PNG encoder computes.
+    PendingFiles pending;
+    exr_options.exr.pending = &pending;
+    png_options.pending = &pending;
     t0 = Clock::now();
-    Status written;
-    if (options.exr_layout != ExrLayout::Files)
-      written = writeFrameExrs(outputs.exrs.front(), *frame, options.aovs, options.exr_layout,
-                               exr_options);
-    timings.write_exr += msSince(t0);
-    size_t out_index = 0;
-    for (const VariantImage& vi : frame->images) {
-      if (!written) break;
-      if (options.exr_layout == ExrLayout::Files) {
-        const auto t_exr = Clock::now();
-        written = writeFrameExr(outputs.exrs[out_index], vi.image, frame->gbuffer, options.aovs,
-                                &frame->light_count, data_window, exr_options);
-        timings.write_exr += msSince(t_exr);
-        if (!written) break;
+    Status exr_written;
+    auto writeExrs = [&] {
+      const auto t_exr = Clock::now();
+      if (options.exr_layout != ExrLayout::Files) {
+        exr_written = writeFrameExrs(outputs.exrs.front(), *frame, options.aovs,
+                                     options.exr_layout, exr_options);
+      } else {
+        for (size_t i = 0; i < frame->images.size() && exr_written; ++i)
+          exr_written = writeFrameExr(outputs.exrs[i], frame->images[i].image, frame->gbuffer,
+                                      options.aovs, &frame->light_count, data_window,
+                                      exr_options);
       }
-      if (options.png) {
-        const auto t_png = Clock::now();
-        written = writeFramePng(outputs.others[out_index], vi.image, display, png_options);
-        timings.write_png += msSince(t_png);
-        if (!written) break;
-      }
-      ++out_index;
-    }
-    if (written && options.heatmap) {
+      timings.write_exr = msSince(t_exr);
+    };
+    const Status png_written = cli::runBeside(writeExrs, [&] {
       const auto t_png = Clock::now();
-      written = writeHeatmapPng(outputs.others.back(), frame->gbuffer, frame->light_count);
-      timings.write_png += msSince(t_png);
-    }
+      Status pngs;
+      for (size_t i = 0; i < frame->images.size() && pngs && options.png; ++i)
+        pngs = writeFramePng(outputs.others[i], frame->images[i].image, display, png_options);
+      if (pngs && options.heatmap)
+        pngs = writeHeatmapPng(outputs.others.back(), frame->gbuffer, frame->light_count);
+      timings.write_png = msSince(t_png);
+      return pngs;
+    });
+    Status written = !exr_written ? exr_written : png_written;
+    if (written) written = pending.publish();
     timings.write = msSince(t0);
     timings.total = msSince(t_frame) + timings.load;
     std::string stats_json;

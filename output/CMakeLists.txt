@@ -5,6 +5,7 @@ target_sources(tessera_output PRIVATE
   exr_header.cpp
   exr_input.cpp
   exr_output.cpp
+  pending_files.cpp
   frame_output.cpp
   png_filter.cpp
   png_output.cpp

@@ -163,7 +163,7 @@ Error AtomicFile::error(std::string_view problem) const {
   return makeError(ErrorKind::Output, target_.string() + ": " + std::string(problem));
 }
 
-Status AtomicFile::commit() {
+Status AtomicFile::finish() {
   TESSERA_CHECK(stream_ != nullptr);
   std::FILE* stream = std::exchange(stream_, nullptr);
   auto fail = [&](std::string problem) {
@@ -189,8 +189,16 @@ Status AtomicFile::commit() {
     return fail(describeErrno("cannot write to disk", err));
   }
   if (std::fclose(stream) != 0) return fail(describeErrno("cannot close", errno));
+  return {};
+}
+
+Status AtomicFile::publish() {
+  TESSERA_CHECK(stream_ == nullptr && !temp_.empty());
   if (std::rename(temp_.c_str(), destination_.c_str()) != 0) {
-    return fail(describeErrno("cannot rename the finished file into place", errno));
+    const int err = errno;
+    ::unlink(std::exchange(temp_, {}).c_str());
+    unregisterTemp(slot_);
+    return error(describeErrno("cannot rename the finished file into place", err));
   }
   temp_.clear();
   unregisterTemp(slot_);
@@ -204,6 +212,26 @@ Status AtomicFile::commit() {
     ::fsync(dir);
     ::close(dir);
   }
+  return {};
+}
+
+Status AtomicFile::commit() {
+  if (Status s = finish(); !s) return s;
+  return publish();
+}
+
+void AtomicFile::startWriteback(uint64_t from, uint64_t to) {
+  if (stream_ == nullptr || to <= from) return;
+  // Best effort (fsync reports errors): the buffered bytes go to the
+  // kernel, and the kernel starts writing the range to disk now.
+  if (std::fflush(stream_) != 0) return;
+  ::sync_file_range(::fileno(stream_), off_t(from), off_t(to - from), SYNC_FILE_RANGE_WRITE);
+}
+
+Status commitOrDefer(AtomicFile&& file, PendingFiles* pending) {
+  if (pending == nullptr) return file.commit();
+  if (Status s = file.finish(); !s) return s;
+  pending->add(std::move(file));
   return {};
 }
 

@@ -12,6 +12,7 @@
 // in <tessera/image_output.h>) before it exits without running destructors.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string_view>
@@ -19,6 +20,8 @@
 #include <tessera/error.h>
 
 namespace tessera {
+
+class PendingFiles;
 
 class AtomicFile {
  public:
@@ -41,9 +44,21 @@ class AtomicFile {
   // it. Null once commit() was called.
   std::FILE* stream() { return stream_; }
 
-  // Flushes, fsyncs, closes and renames into place. Call at most once;
-  // after a failure the temporary file is already gone.
+  // Flushes, fsyncs, closes and renames into place: finish() then
+  // publish(). Call at most once; after a failure the temporary file is
+  // already gone.
   Status commit();
+  // The two halves of commit(), for files put in place together
+  // (PendingFiles): finish() flushes, fsyncs and closes the temporary file;
+  // publish() renames a finished file into place (and syncs its folder).
+  Status finish();
+  Status publish();
+
+  // Hands the bytes written so far to the kernel and starts writing the
+  // range [from, to) of the file to disk, so that the fsync in finish()
+  // waits for less (a large file is written while it is still being made).
+  // Best effort: errors surface in finish().
+  void startWriteback(uint64_t from, uint64_t to);
 
   // An Output error "<target>: <problem>", for a writer's own failures.
   Error error(std::string_view problem) const;
@@ -59,5 +74,9 @@ class AtomicFile {
   std::FILE* stream_ = nullptr;
   int slot_ = -1;  // in the registry removeTemporaryOutputFiles() walks; -1: none
 };
+
+// The end of every writer: commit() the file, or, with `pending`, finish()
+// it and leave it there to be published with the frame's other files.
+Status commitOrDefer(AtomicFile&& file, PendingFiles* pending);
 
 }  // namespace tessera

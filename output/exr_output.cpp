@@ -36,14 +36,23 @@ namespace {
 // An Imf::OStream over the AtomicFile's FILE*, so that every byte, including
 // the line offsets ~OutputFile writes (and whose errors it swallows), goes
 // through one stream whose first error is kept with its errno text.
+//
+// Every kWritebackBytes the bytes written so far start going to disk, so
+// that the fsync at the end waits for the last piece only (writing 33 MB
+// and then syncing it took 30-40 ms here, the disk idle meanwhile).
 class FileStream final : public Imf::OStream {
  public:
-  FileStream(std::FILE* file, const std::string& name) : Imf::OStream(name.c_str()), file_(file) {}
+  FileStream(AtomicFile& file, const std::string& name)
+      : Imf::OStream(name.c_str()), atomic_(file), file_(file.stream()) {}
 
   void write(const char c[], int n) override {
     const auto count = static_cast<std::size_t>(n);
     if (std::fwrite(c, 1, count, file_) != count) fail("cannot write");
     position_ += count;
+    if (position_ >= written_back_ + kWritebackBytes) {
+      atomic_.startWriteback(written_back_, position_);
+      written_back_ = position_;
+    }
   }
 
   // Tracked here rather than with ftello: ~OutputFile calls tellp outside
@@ -53,6 +62,7 @@ class FileStream final : public Imf::OStream {
   void seekp(uint64_t pos) override {
     if (::fseeko(file_, static_cast<off_t>(pos), SEEK_SET) != 0) fail("cannot seek");
     position_ = pos;
+    written_back_ = std::min(written_back_, pos);
   }
 
   const std::string& ioError() const { return ioError_; }
@@ -64,8 +74,12 @@ class FileStream final : public Imf::OStream {
     throw Iex::IoExc(ioError_);
   }
 
+  static constexpr uint64_t kWritebackBytes = uint64_t(4) << 20;
+
+  AtomicFile& atomic_;
   std::FILE* file_;
   uint64_t position_ = 0;
+  uint64_t written_back_ = 0;  // bytes before it were handed to the kernel
   std::string ioError_;
 };
 
@@ -231,9 +245,12 @@ Status writeImf(const std::filesystem::path& path, const PixelRect& display,
   Expected<AtomicFile> file = AtomicFile::create(path);
   if (!file) return file.error();
 
-  FileStream stream(file->stream(), path.string());
+  FileStream stream(*file, path.string());
   try {
-    const int threads = exrThreads(options.threads);
+    // Uncompressed blocks are only copied: handing them to the pool costs
+    // more in waking its threads than the copy itself.
+    const int threads =
+        options.compression == ExrCompression::None ? 0 : exrThreads(options.threads);
     if (parts.size() == 1 && parts[0].name.empty()) {
       Imf::OutputFile out(stream, partHeader(display, data, parts[0], options), threads);
       out.setFrameBuffer(frameBuffer(data, parts[0]));
@@ -255,7 +272,7 @@ Status writeImf(const std::filesystem::path& path, const PixelRect& display,
     return file->error("unknown error from OpenEXR");
   }
   if (!stream.ioError().empty()) return file->error(stream.ioError());
-  return file->commit();
+  return commitOrDefer(std::move(*file), options.pending);
 }
 
 Status checkWindow(const std::filesystem::path& path, int width, int height, const PixelRect& r) {

@@ -294,7 +294,7 @@ Status writePng(const std::filesystem::path& path, int width, int height, const 
   }
   w.chunk("IEND", {});
   if (w.error() != 0) return file->error(std::string("cannot write: ") + std::strerror(w.error()));
-  return file->commit();
+  return commitOrDefer(std::move(*file), options.pending);
 }
 
 }  // namespace tessera

@@ -21,6 +21,7 @@ add_executable(tessera_tests
   test_light_culling.cpp
   test_light_terms.cpp
   test_png_encoder.cpp
+  test_pending_files.cpp
   test_lighting_bands.cpp
   test_memory_budget_cli.cpp
   test_raster_conformance.cpp

@@ -67,8 +67,10 @@ TEST_F(ExrCli, CompressionAndHalfReachTheFileAndStatsTimeEachWrite) {
   for (const char* k : {"write", "write_exr", "write_png", "alloc"}) ASSERT_TRUE(t.contains(k)) << k;
   EXPECT_GT(t["write_exr"].get<double>(), 0.0);
   EXPECT_GT(t["write_png"].get<double>(), 0.0);
-  EXPECT_LE(t["write_exr"].get<double>() + t["write_png"].get<double>(),
-            t["write"].get<double>() + 1e-9);
+  // Written at the same time (the EXR on a thread of its own): each within
+  // the whole write, which also puts the files in place.
+  EXPECT_LE(t["write_exr"].get<double>(), t["write"].get<double>() + 1e-9);
+  EXPECT_LE(t["write_png"].get<double>(), t["write"].get<double>() + 1e-9);
   // Peak resident memory: at least the 64x36 frame's images, under 4 GiB.
   ASSERT_TRUE(stats.contains("peak_rss_mb"));
   EXPECT_GT(stats["peak_rss_mb"].get<double>(), 1.0);

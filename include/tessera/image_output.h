@@ -6,7 +6,9 @@
 // leaves no partial file and never destroys an existing one.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -71,6 +73,34 @@ struct ExrAttributes {
   friend bool operator==(const ExrAttributes&, const ExrAttributes&) = default;
 };
 
+class AtomicFile;  // output/atomic_file.h
+
+// The files of one frame, written but not yet in place, so that a frame
+// replaces all of its files or none. A writer given a PendingFiles writes,
+// flushes and fsyncs its file under a temporary name next to its target
+// and leaves it here instead of renaming it over the target; publish()
+// renames them all, in the order they were added. Destroyed unpublished
+// (a later write failed), it removes them and every target keeps what it
+// held. Writers on several threads may add to one at once.
+class PendingFiles {
+ public:
+  PendingFiles();
+  ~PendingFiles();
+  PendingFiles(const PendingFiles&) = delete;
+  PendingFiles& operator=(const PendingFiles&) = delete;
+
+  // Renames every file into place. A failure (which names the file) stops
+  // there: the files before it are in place, the rest are removed.
+  Status publish();
+  size_t size() const;
+
+ private:
+  friend Status commitOrDefer(AtomicFile&& file, PendingFiles* pending);
+  void add(AtomicFile&& file);
+  struct Files;
+  std::unique_ptr<Files> files_;
+};
+
 // How an EXR is written.
 struct ExrWriteOptions {
   ExrCompression compression = kDefaultExrCompression;
@@ -79,6 +109,9 @@ struct ExrWriteOptions {
   // largest count asked for; each file keeps 2 x threads blocks in flight.
   int threads = 0;
   ExrAttributes attributes;
+  // When set, the finished file waits there to be published with the
+  // frame's other files (PendingFiles); otherwise it is put in place at once.
+  PendingFiles* pending = nullptr;
 };
 
 // One named float channel of width*height values, row 0 at the top, stored
@@ -204,6 +237,8 @@ struct PngWriteOptions {
   int threads = 0;
   int zlib_level = 1;              // 0 (stored) .. 9
   PngFilter filter = PngFilter::Up;
+  // As ExrWriteOptions::pending: publish the file with the frame's others.
+  PendingFiles* pending = nullptr;
 };
 
 // Writes an sRGB PNG (RGB, 8 or 16 bits, sRGB chunk) of linear RGB planes
