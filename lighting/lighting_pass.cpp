@@ -53,36 +53,19 @@ constexpr int kBandRows = 4;
 constexpr int kMaxSpanWidth = kMaxTilePixels / kBandRows;
 static_assert(kMaxSpanWidth >= kMaxTileSide);
 
-// Per-thread scratch of the SIMD path: a span's inputs and outputs.
+// Per-thread scratch of the SIMD path: a span's inputs, sums and vectors.
 struct TileScratch {
   TileShadingInput in;
   TileShadingOutput out;
-  TileColour colour;
-  // The tile's covered pixels as runs along its rows. Covered pixels mostly
-  // come in whole tile rows, so the gather and the write-back move whole
-  // vectors and rows, not single pixels.
-  TileRun runs[kMaxTilePixels];
-  // One image row of the span as it is written: R, G, B, A, light count.
-  alignas(64) float row[5][kMaxSpanWidth];
+  TileVector vectors[kMaxTilePixels];
 };
 
 // The calling thread's scratch, kept for the thread's life: allocated per
-// pass (160 KB a thread, zero-filled by make_unique), it cost page faults
-// and a memset in every frame.
+// pass (zero-filled by make_unique), it cost page faults and a memset in
+// every frame.
 TileScratch& tileScratch() {
   thread_local std::unique_ptr<TileScratch> scratch(new TileScratch);
   return *scratch;
-}
-
-// A run is most often a whole row of a 16-pixel tile: that copy is inlined
-// as a fixed 64-byte move instead of a library memcpy call per plane and
-// row (288 calls a tile; the 1-light pass went from 12.7 to 12.1 ms).
-inline void copyFloats(float* dst, const float* src, int length) {
-  if (length == 16) {
-    std::memcpy(dst, src, 16 * sizeof(float));
-  } else {
-    std::memcpy(dst, src, size_t(length) * sizeof(float));
-  }
 }
 
 // The float planes the shading step reads (visibility aside).
@@ -104,6 +87,7 @@ TilePlanes tilePlanes(const GBuffer& gb) {
     dst[2] = p.z.data();
   };
   TilePlanes t;
+  t.visibility = gb.visibility.data();
   xyz(gb.position, t.position);
   xyz(gb.normal, t.normal);
   t.shininess = gb.shininess.data();
@@ -141,89 +125,27 @@ bool sameList(const TileLightLists& lists, int a, int b) {
   return la == lb || n == 0 || std::memcmp(la, lb, n * sizeof(uint32_t)) == 0;
 }
 
-// Writes the tile's image rows (and light-count rows): the covered pixels'
-// colours, A = 1 and the list length; transparent black and 0 elsewhere.
-void writeTile(const GBuffer& gb, const TileRect& t, TileScratch& s, int run_count, size_t count,
-               RgbaImage& out, Plane<float>* light_count) {
-  const int w = t.x1 - t.x0;
-  float* const planes[5] = {out.r.data(), out.g.data(), out.b.data(), out.a.data(),
-                            light_count ? light_count->data() : nullptr};
-  const int channels = light_count ? 5 : 4;
-  const float* const colour[3] = {s.colour.r, s.colour.g, s.colour.b};
-  float (&row)[5][kMaxSpanWidth] = s.row;
-  int r = 0;
-  for (int y = t.y0; y < t.y1; ++y) {
-    const size_t p = gb.index(t.x0, y);
-    if (r < run_count && s.runs[r].image == p && s.runs[r].length == w) {
-      // A fully covered row (the common case): its colours are in place.
-      const int slot = s.runs[r++].slot;
-      for (int c = 0; c < 3; ++c) storeRowStreaming(planes[c] + p, colour[c] + slot, w);
-      std::fill_n(row[3], w, 1.0f);
-      storeRowStreaming(planes[3] + p, row[3], w);
-      if (light_count) {
-        std::fill_n(row[4], w, float(count));
-        storeRowStreaming(planes[4] + p, row[4], w);
-      }
-      continue;
-    }
-    for (int c = 0; c < channels; ++c) std::fill_n(row[c], w, 0.0f);
-    for (; r < run_count && s.runs[r].image < p + size_t(w); ++r) {
-      const TileRun& run = s.runs[r];
-      const int x = int(run.image - p);
-      for (int c = 0; c < 3; ++c) copyFloats(row[c] + x, colour[c] + run.slot, run.length);
-      std::fill_n(row[3] + x, run.length, 1.0f);
-      std::fill_n(row[4] + x, run.length, float(count));
-    }
-    for (int c = 0; c < channels; ++c) storeRowStreaming(planes[c] + p, row[c], w);
-  }
-}
+// What a span's shading needs besides the span: the same for every span.
+struct SpanShading {
+  TilePlanes planes;
+  const LightSoA* soa;
+  KernelOptions kernel;
+  KernelIsa isa;
+  float alpha_scale;
+  const float* eye;  // null: orthographic, `view` everywhere
+  float eye_at[3], view[3], ambient[3];
+};
 
-// Shades one tile with the SIMD kernels and writes every pixel of it
+// Shades one span with the SIMD kernels and writes every pixel of it
 // (background: transparent black, no lights). Returns the covered pixels.
-uint64_t shadeTileSimd(const GBuffer& gb, const TilePlanes& planes, const FrameCamera& camera,
-                       const LightSet& lights, const LightSoA& soa,
-                       const ShadingSettings& settings, bool toon,
-                       const LightingOptions& options, const TileRect& t, const uint32_t* ids,
-                       size_t count, TileScratch& s, RgbaImage& out,
-                       Plane<float>* light_count) {
-  int n = 0, run_count = 0;
-  for (int y = t.y0; y < t.y1; ++y) {
-    const size_t row = gb.index(0, y);
-    const uint32_t* const vis = gb.visibility.data() + row;
-    for (int x = t.x0; x < t.x1;) {
-      if (!isCovered(vis[x])) {
-        ++x;
-        continue;
-      }
-      int end = x + 1;
-      while (end < t.x1 && isCovered(vis[end])) ++end;
-      s.runs[run_count++] = TileRun{row + size_t(x), n, end - x};
-      n += end - x;
-      x = end;
-    }
-  }
-  if (n == 0) {
-    writeTile(gb, t, s, 0, count, out, light_count);
-    return 0;
-  }
-
-  // Gather the covered pixels' inputs, padded to a whole number of widest
-  // vectors, straight from the planes (vector moves in the kernel's ISA).
-  const float alpha_scale =
-      settings.specular == SpecularModel::BlinnPhong ? settings.blinn_scale : 1.0f;
-  TileShadingInput& in = s.in;
-  const bool ortho = camera.camera.projection == ProjectionType::Orthographic;
-  const Vec3 v = -camera.forward;
-  const float eye[3] = {camera.eye.x, camera.eye.y, camera.eye.z}, view[3] = {v.x, v.y, v.z};
-  gatherTileInputs(options.isa, planes, s.runs, run_count, n, alpha_scale,
-                   ortho ? nullptr : eye, view, in);
-  const KernelOptions ko{settings.specular, lights.ambient_mode == AmbientMode::OpenGL, toon,
-                         settings.toon.bands, settings.toon.specular_threshold};
-  shadeTileKernel(options.isa, ko, in, soa, ids, count, s.out);
-  const float ambient[3] = {lights.ambient.x, lights.ambient.y, lights.ambient.z};
-  composeTileRuns(options.isa, ambient, planes, s.runs, run_count, s.out, s.colour);
-  writeTile(gb, t, s, run_count, count, out, light_count);
-  return uint64_t(n);
+uint64_t shadeSpan(const SpanShading& sh, const SpanRect& rect, const uint32_t* ids,
+                   size_t count, TileScratch& s, const SpanImage& image) {
+  int covered = 0;
+  const int vectors = gatherSpan(sh.isa, sh.planes, rect, sh.alpha_scale, sh.eye, sh.view, s.in,
+                                 s.vectors, &covered);
+  if (covered > 0) shadeTileKernel(sh.isa, sh.kernel, s.in, *sh.soa, ids, count, s.out);
+  composeSpan(sh.isa, sh.ambient, sh.planes, s.vectors, vectors, s.out, image);
+  return uint64_t(covered);
 }
 
 }  // namespace
@@ -274,7 +196,19 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
   if (options.path == LightingPath::Simd) {
     const float* planes[kGatheredPlanes];
     gatheredPlanes(gb, planes);
-    const TilePlanes tile_planes = tilePlanes(gb);
+    SpanShading sh;
+    sh.planes = tilePlanes(gb);
+    sh.soa = &soa;
+    sh.kernel = KernelOptions{settings.specular, lights.ambient_mode == AmbientMode::OpenGL, toon,
+                              settings.toon.bands, settings.toon.specular_threshold};
+    sh.isa = options.isa;
+    sh.alpha_scale = settings.specular == SpecularModel::BlinnPhong ? settings.blinn_scale : 1.0f;
+    const Vec3 v = -camera.forward;
+    sh.eye_at[0] = camera.eye.x, sh.eye_at[1] = camera.eye.y, sh.eye_at[2] = camera.eye.z;
+    sh.view[0] = v.x, sh.view[1] = v.y, sh.view[2] = v.z;
+    sh.eye = camera.camera.projection == ProjectionType::Orthographic ? nullptr : sh.eye_at;
+    sh.ambient[0] = lights.ambient.x, sh.ambient[1] = lights.ambient.y;
+    sh.ambient[2] = lights.ambient.z;
     const int span_tiles = std::max(1, kMaxSpanWidth / grid.tile);
     // One task per row of tiles, walked band by band: a band's lines are
     // touched (loaded in memory order), then its part of every tile shaded.
@@ -296,11 +230,13 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
           while (end < grid.tiles_x && end - tx < span_tiles &&
                  sameList(lists, tile, ty * grid.tiles_x + end))
             ++end;
-          const TileRect t{tx * grid.tile, band, std::min(gb.width, end * grid.tile), band_end};
+          const SpanRect rect{tx * grid.tile, band, std::min(gb.width, end * grid.tile),
+                              band_end, size_t(gb.width)};
           const size_t count = lists.count(tile);
+          const SpanImage image{out.r.data(), out.g.data(), out.b.data(), out.a.data(),
+                                light_count ? light_count->data() : nullptr, float(count)};
           const uint64_t band_covered =
-              shadeTileSimd(gb, tile_planes, camera, lights, soa, settings, toon, options, t,
-                            lists.begin(tile), count, scratch, out, light_count);
+              shadeSpan(sh, rect, lists.begin(tile), count, scratch, image);
           row_covered += band_covered;
           row_evaluations += band_covered * count;
           tx = end;

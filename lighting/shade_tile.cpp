@@ -10,10 +10,10 @@ namespace tessera {
   void viewVectors(const float*, TileShadingInput&);                                        \
   void compose(const float*, const TileMaterial&, const TileShadingOutput&, int,            \
                TileColour&);                                                                \
-  void gatherInputs(const TilePlanes&, const TileRun*, int, int, float, const float*,       \
-                    const float*, TileShadingInput&);                                       \
-  void composeRuns(const float*, const TilePlanes&, const TileRun*, int,                    \
-                   const TileShadingOutput&, TileColour&);                                  \
+  int gatherSpan(const TilePlanes&, const SpanRect&, float, const float*, const float*,      \
+                 TileShadingInput&, TileVector*, int*);                                     \
+  void composeSpan(const float*, const TilePlanes&, const TileVector*, int,                 \
+                   const TileShadingOutput&, const SpanImage&);                             \
   }
 TESSERA_DECLARE_KERNEL(kernel_scalar)
 #if TESSERA_HAVE_AVX2
@@ -72,42 +72,39 @@ void composeTile(KernelIsa isa, const float ambient[3], const TileMaterial& m,
   }
 }
 
-void gatherTileInputs(KernelIsa isa, const TilePlanes& planes, const TileRun* runs,
-                      int run_count, int n, float alpha_scale, const float* eye,
-                      const float view[3], TileShadingInput& in) {
+int gatherSpan(KernelIsa isa, const TilePlanes& planes, const SpanRect& rect, float alpha_scale,
+               const float* eye, const float view[3], TileShadingInput& in,
+               TileVector* vectors, int* covered) {
   switch (isa) {
 #if TESSERA_HAVE_AVX512
     case KernelIsa::Avx512:
-      kernel_avx512::gatherInputs(planes, runs, run_count, n, alpha_scale, eye, view, in);
-      return;
+      return kernel_avx512::gatherSpan(planes, rect, alpha_scale, eye, view, in, vectors, covered);
 #endif
 #if TESSERA_HAVE_AVX2
     case KernelIsa::Avx2:
-      kernel_avx2::gatherInputs(planes, runs, run_count, n, alpha_scale, eye, view, in);
-      return;
+      return kernel_avx2::gatherSpan(planes, rect, alpha_scale, eye, view, in, vectors, covered);
 #endif
     default:
-      kernel_scalar::gatherInputs(planes, runs, run_count, n, alpha_scale, eye, view, in);
-      return;
+      return kernel_scalar::gatherSpan(planes, rect, alpha_scale, eye, view, in, vectors, covered);
   }
 }
 
-void composeTileRuns(KernelIsa isa, const float ambient[3], const TilePlanes& planes,
-                     const TileRun* runs, int run_count, const TileShadingOutput& sums,
-                     TileColour& colour) {
+void composeSpan(KernelIsa isa, const float ambient[3], const TilePlanes& planes,
+                 const TileVector* vectors, int vector_count, const TileShadingOutput& sums,
+                 const SpanImage& image) {
   switch (isa) {
 #if TESSERA_HAVE_AVX512
     case KernelIsa::Avx512:
-      kernel_avx512::composeRuns(ambient, planes, runs, run_count, sums, colour);
+      kernel_avx512::composeSpan(ambient, planes, vectors, vector_count, sums, image);
       return;
 #endif
 #if TESSERA_HAVE_AVX2
     case KernelIsa::Avx2:
-      kernel_avx2::composeRuns(ambient, planes, runs, run_count, sums, colour);
+      kernel_avx2::composeSpan(ambient, planes, vectors, vector_count, sums, image);
       return;
 #endif
     default:
-      kernel_scalar::composeRuns(ambient, planes, runs, run_count, sums, colour);
+      kernel_scalar::composeSpan(ambient, planes, vectors, vector_count, sums, image);
       return;
   }
 }

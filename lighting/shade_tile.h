@@ -17,6 +17,7 @@
 
 #include "lighting/kernel_isa.h"
 #include "lighting/light_soa.h"
+#include <tessera/gbuffer.h>
 #include <tessera/shading.h>
 
 namespace tessera {
@@ -90,22 +91,21 @@ void tileViewVectors(KernelIsa isa, const float eye[3], TileShadingInput& in);
 void composeTile(KernelIsa isa, const float ambient[3], const TileMaterial& m,
                  const TileShadingOutput& sums, int count, TileColour& colour);
 
-// --- Straight from the G-buffer planes ---------------------------------------
-// The pass's tiles read the planes where they lie: a tile's covered pixels
-// as runs along its image rows, each moved in whole vectors (masked at a
-// run's end) by the kernel translation unit. The scratch holds only what the
+// --- Spans, straight from the G-buffer planes --------------------------------
+// The pass shades a span (a band's rows of one or more neighbouring tiles
+// with the same light list) reading the planes where they lie and writing
+// the image rows itself, all in the kernel's instruction set: the span's
+// rows are cut into vectors of the kernel's width; the covered pixels of a
+// vector go to the scratch (the rest of its lanes zero), vectors with no
+// covered pixel are not shaded at all. The scratch holds only what the
 // light loop re-reads (positions, normals, view vectors, exponents); the
-// materials are read once, by the compose, from the planes themselves.
+// materials are read once, by composeSpan. Each lane's result depends only
+// on its own inputs (the kernel's per-block early outs skip exactly-zero
+// terms), so this gives the same bits as gathering the pixels one by one.
 
-// Covered pixels image[0, length) of one image row, at scratch slots
-// slot[0, length).
-struct TileRun {
-  size_t image;
-  int slot, length;
-};
-
-// The planes of the G-buffer the tile kernels read, indexed by image pixel.
+// The G-buffer planes the span functions read, indexed by image pixel.
 struct TilePlanes {
+  const uint32_t* visibility;
   const float* position[3];
   const float* normal[3];
   const float* shininess;
@@ -115,20 +115,48 @@ struct TilePlanes {
   const float* ke[3];
 };
 
-// Fills in for the runs' pixels (n of them): position, normal and
-// alpha = alpha_scale * shininess at their slots, inert pixels (as
-// composeTile's callers pad) up to a multiple of kTileBlock, in.count, and
-// the view vectors: towards eye[3], or the constant `view` where eye is null
-// (an orthographic camera). The same values, bit for bit, as copying the
-// planes into in and calling tileViewVectors.
-void gatherTileInputs(KernelIsa isa, const TilePlanes& planes, const TileRun* runs,
-                      int run_count, int n, float alpha_scale, const float* eye,
-                      const float view[3], TileShadingInput& in);
+// One vector of a span's image row: lanes [0, kernel width) from image
+// pixel `image` on; `lanes` has the bits of those in the span, `covered` of
+// those covered. Shaded vectors (covered != 0) have their inputs at scratch
+// slots [slot, slot + width).
+struct TileVector {
+  size_t image;
+  uint32_t lanes, covered;
+  int slot;
+};
 
-// composeTile at the runs' slots, the materials read from the planes at the
-// runs' image pixels (the same bits as gathering them into a TileMaterial).
-void composeTileRuns(KernelIsa isa, const float ambient[3], const TilePlanes& planes,
-                     const TileRun* runs, int run_count, const TileShadingOutput& sums,
-                     TileColour& colour);
+// Rows [y0, y1) x [x0, x1) of an image `stride` pixels wide, at most
+// kMaxTilePixels pixels; x1 - x0 <= 256.
+struct SpanRect {
+  int x0, y0, x1, y1;
+  size_t stride;
+};
+
+// Cuts the span into vectors (returned in vectors[], row by row, at most
+// kMaxTilePixels of them; the count is returned), and fills in for the
+// shaded ones: position, normal, alpha = alpha_scale * shininess (0 in the
+// uncovered lanes), inert pixels (as composeTile's callers pad) up to a
+// multiple of kTileBlock, in.count, and the view vectors: towards eye[3], or
+// the constant `view` where eye is null (an orthographic camera). *covered
+// is the number of covered pixels.
+int gatherSpan(KernelIsa isa, const TilePlanes& planes, const SpanRect& rect, float alpha_scale,
+               const float* eye, const float view[3], TileShadingInput& in,
+               TileVector* vectors, int* covered);
+
+// The span's image rows, written once: at covered pixels composeTile's
+// colour (the materials read from the planes), A = 1 and count_value in the
+// light-count plane (when given); 0 in all four (five) elsewhere. Whole
+// aligned vectors go out as streaming stores (the caller fences).
+struct SpanImage {
+  float* r;
+  float* g;
+  float* b;
+  float* a;
+  float* count;  // or null
+  float count_value;
+};
+void composeSpan(KernelIsa isa, const float ambient[3], const TilePlanes& planes,
+                 const TileVector* vectors, int vector_count, const TileShadingOutput& sums,
+                 const SpanImage& image);
 
 }  // namespace tessera

@@ -260,26 +260,52 @@ void compose(const float* ambient, const TileMaterial& m, const TileShadingOutpu
 // Mask bits of a vector's first m lanes (m <= V::kWidth <= 16).
 inline uint32_t firstLanes(int m) { return (1u << m) - 1u; }
 
-void gatherInputs(const TilePlanes& planes, const TileRun* runs, int run_count, int n,
-                  float alpha_scale, const float* eye, const float* view, TileShadingInput& in) {
+// A whole vector to an image plane, which the pass does not read back: a
+// streaming store (no read for ownership, no cache pollution) where p is
+// aligned to the vector, an ordinary one elsewhere.
+template <class W>
+void storeOut(float* p, typename W::F v) {
+#if defined(__AVX512F__)
+  if constexpr (W::kWidth == 16) {
+    if ((reinterpret_cast<uintptr_t>(p) & 63) == 0) return _mm512_stream_ps(p, v);
+  }
+#endif
+#if defined(__AVX2__)
+  if constexpr (W::kWidth == 8) {
+    if ((reinterpret_cast<uintptr_t>(p) & 31) == 0) return _mm256_stream_ps(p, v);
+  }
+#endif
+  W::storeMasked(p, firstLanes(W::kWidth), v);
+}
+
+int gatherSpan(const TilePlanes& planes, const SpanRect& rect, float alpha_scale,
+               const float* eye, const float* view, TileShadingInput& in, TileVector* vectors,
+               int* covered) {
   using F = typename V::F;
+  using I = typename V::I;
   const F scale = V::set1(alpha_scale);
+  const I background = V::set1I(int32_t(kNoPrimitive));
   float* const dst[6] = {in.px, in.py, in.pz, in.nx, in.ny, in.nz};
   const float* const src[6] = {planes.position[0], planes.position[1], planes.position[2],
                                planes.normal[0],   planes.normal[1],   planes.normal[2]};
-  for (int r = 0; r < run_count; ++r) {
-    const TileRun& run = runs[r];
-    for (int i = 0; i < run.length; i += V::kWidth) {
-      const int lanes = run.length - i < V::kWidth ? run.length - i : V::kWidth;
-      const uint32_t bits = firstLanes(lanes);
-      const size_t p = run.image + size_t(i);
-      const int k = run.slot + i;
-      for (int c = 0; c < 6; ++c) V::storeMasked(dst[c] + k, bits, V::loadMasked(src[c] + p, bits));
-      V::storeMasked(in.alpha + k, bits, scale * V::loadMasked(planes.shininess + p, bits));
+  int count = 0, slot = 0, pixels = 0;
+  for (int y = rect.y0; y < rect.y1; ++y) {
+    const size_t row = size_t(y) * rect.stride;
+    for (int x = rect.x0; x < rect.x1; x += V::kWidth) {
+      const uint32_t lanes = firstLanes(rect.x1 - x < V::kWidth ? rect.x1 - x : V::kWidth);
+      const size_t p = row + size_t(x);
+      const uint32_t bits =
+          lanes & ~V::maskBits(V::eqI(V::loadMaskedI(planes.visibility + p, lanes), background));
+      vectors[count++] = TileVector{p, lanes, bits, slot};
+      if (bits == 0) continue;  // nothing to shade
+      for (int c = 0; c < 6; ++c) V::store(dst[c] + slot, V::loadMasked(src[c] + p, bits));
+      V::store(in.alpha + slot, scale * V::loadMasked(planes.shininess + p, bits));
+      slot += V::kWidth;
+      pixels += __builtin_popcount(bits);
     }
   }
-  const int padded = (n + kTileBlock - 1) / kTileBlock * kTileBlock;
-  for (int i = n; i < padded; ++i) {  // inert lanes: finite values, results unused
+  const int padded = (slot + kTileBlock - 1) / kTileBlock * kTileBlock;
+  for (int i = slot; i < padded; ++i) {  // inert lanes: finite values, results unused
     in.px[i] = in.py[i] = in.pz[i] = 0.0f;
     in.nx[i] = in.ny[i] = 0.0f;
     in.nz[i] = 1.0f;
@@ -296,32 +322,45 @@ void gatherInputs(const TilePlanes& planes, const TileRun* runs, int run_count, 
       V::store(in.vz + i, vz);
     }
   }
+  *covered = pixels;
+  return count;
 }
 
-void composeRuns(const float* ambient, const TilePlanes& planes, const TileRun* runs,
-                 int run_count, const TileShadingOutput& o, TileColour& c) {
+void composeSpan(const float* ambient, const TilePlanes& planes, const TileVector* vectors,
+                 int vector_count, const TileShadingOutput& o, const SpanImage& image) {
   using F = typename V::F;
+  const uint32_t full = firstLanes(V::kWidth);
+  const F zero = V::set1(0.0f), one = V::set1(1.0f), count = V::set1(image.count_value);
   const F la[3] = {V::set1(ambient[0]), V::set1(ambient[1]), V::set1(ambient[2])};
   const float* const d[3] = {o.d_r, o.d_g, o.d_b};
   const float* const s[3] = {o.s_r, o.s_g, o.s_b};
   const float* const a[3] = {o.a_r, o.a_g, o.a_b};
-  float* const colour[3] = {c.r, c.g, c.b};
-  for (int r = 0; r < run_count; ++r) {
-    const TileRun& run = runs[r];
-    for (int i = 0; i < run.length; i += V::kWidth) {
-      const int lanes = run.length - i < V::kWidth ? run.length - i : V::kWidth;
-      const uint32_t bits = firstLanes(lanes);
-      const size_t p = run.image + size_t(i);
-      const int k = run.slot + i;
+  float* const out[4] = {image.r, image.g, image.b, image.a};
+  for (int j = 0; j < vector_count; ++j) {
+    const TileVector& v = vectors[j];
+    const size_t p = v.image;
+    F value[5] = {zero, zero, zero, one, count};
+    if (v.covered != 0) {
       for (int ch = 0; ch < 3; ++ch) {  // compose()'s sum, channel by channel
-        const F ka = V::loadMasked(planes.ka[ch] + p, bits);
-        const F kd = V::loadMasked(planes.kd[ch] + p, bits);
-        const F ks = V::loadMasked(planes.ks[ch] + p, bits);
-        const F ke = V::loadMasked(planes.ke[ch] + p, bits);
-        V::storeMasked(colour[ch] + k, bits,
-                       V::fma(ks, V::loadMasked(s[ch] + k, bits),
-                              V::fma(kd, V::loadMasked(d[ch] + k, bits),
-                                     V::fma(ka, la[ch] + V::loadMasked(a[ch] + k, bits), ke))));
+        const int k = v.slot;
+        const F ka = V::loadMasked(planes.ka[ch] + p, v.covered);
+        const F kd = V::loadMasked(planes.kd[ch] + p, v.covered);
+        const F ks = V::loadMasked(planes.ks[ch] + p, v.covered);
+        const F ke = V::loadMasked(planes.ke[ch] + p, v.covered);
+        value[ch] = V::fma(ks, V::load(s[ch] + k),
+                           V::fma(kd, V::load(d[ch] + k), V::fma(ka, la[ch] + V::load(a[ch] + k), ke)));
+      }
+    }
+    const int planes_out = image.count ? 5 : 4;
+    if (v.covered == full) {  // the common case: a whole covered vector
+      for (int c = 0; c < planes_out; ++c) storeOut<V>((c < 4 ? out[c] : image.count) + p, value[c]);
+    } else if (v.covered == 0 && v.lanes == full) {
+      for (int c = 0; c < planes_out; ++c) storeOut<V>((c < 4 ? out[c] : image.count) + p, zero);
+    } else {  // an edge: zeros in the span's lanes, then the covered ones
+      for (int c = 0; c < planes_out; ++c) {
+        float* const dst = (c < 4 ? out[c] : image.count) + p;
+        V::storeMasked(dst, v.lanes, zero);
+        if (v.covered != 0) V::storeMasked(dst, v.covered, value[c]);
       }
     }
   }

@@ -1,9 +1,9 @@
-// The shading step reading the G-buffer where it lies (lighting/shade_tile.h:
-// gatherTileInputs, composeTileRuns) and shading spans of tiles that share a
-// light list (lighting/lighting_pass.cpp), against the plain forms they
-// replace: the planes copied element by element into the scratch, then
-// tileViewVectors and composeTile; and every tile shaded on its own from
-// those. The results must be the same bits, in every instruction set.
+// The shading step reading the G-buffer where it lies and writing the image
+// itself (lighting/shade_tile.h: gatherSpan, composeSpan), shading spans of
+// tiles that share a light list (lighting/lighting_pass.cpp), against the
+// plain forms they replace: the planes copied element by element into the
+// scratch, tileViewVectors, composeTile, and every tile shaded on its own
+// from those. The results must be the same bits, in every instruction set.
 #include <cstring>
 #include <memory>
 #include <random>
@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "lighting/lighting_pass.h"
+#include "lighting/tile_rows.h"
 #include "lighting_fixtures.h"
 
 namespace tessera {
@@ -26,14 +27,14 @@ class TileGather : public ::testing::TestWithParam<KernelIsa> {
 
 bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
 
-// Random planes of a width x height image, and runs of a tile-shaped span
-// of it: some rows whole, some in pieces, some empty, at odd offsets.
+// Random planes of a width x height image with random coverage (some rows
+// whole, some empty), and a span of it at an odd offset and width.
 struct Planes {
   int width = 53, height = 9;
+  std::vector<uint32_t> visibility;
   std::vector<float> data[19];  // position, normal, shininess, ka, kd, ks, ke
   TilePlanes view{};
-  std::vector<TileRun> runs;
-  int n = 0;
+  SpanRect rect{3, 1, 40, 8, 53};
 
   explicit Planes(uint32_t seed) {
     std::mt19937 rng(seed);
@@ -43,6 +44,13 @@ struct Planes {
       for (float& v : d) v = u(rng);
     }
     for (float& v : data[6]) v = std::abs(v) * 40.0f;  // shininess
+    std::bernoulli_distribution covered(0.7);
+    visibility.resize(size_t(width * height));
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x)
+        visibility[size_t(y * width + x)] =
+            y == 2 || (y != 4 && covered(rng)) ? uint32_t(x + y) : kNoPrimitive;
+    view.visibility = visibility.data();
     for (int c = 0; c < 3; ++c) {
       view.position[c] = data[c].data();
       view.normal[c] = data[3 + c].data();
@@ -52,118 +60,124 @@ struct Planes {
       view.ke[c] = data[16 + c].data();
     }
     view.shininess = data[6].data();
-    // A span of x in [3, 3 + 37) over all rows; runs of random coverage.
-    std::bernoulli_distribution covered(0.8);
-    for (int y = 0; y < height; ++y) {
-      const bool whole = y % 3 == 0;
-      for (int x = 3; x < 40;) {
-        if (!whole && !covered(rng)) {
-          ++x;
-          continue;
-        }
-        int end = x + 1;
-        while (end < 40 && (whole || covered(rng))) ++end;
-        runs.push_back(TileRun{size_t(y * width + x), n, end - x});
-        n += end - x;
-        x = end;
-      }
-    }
+  }
+  bool covered(size_t p) const { return visibility[p] != kNoPrimitive; }
+  bool inRect(size_t p) const {
+    const int x = int(p % size_t(width)), y = int(p / size_t(width));
+    return x >= rect.x0 && x < rect.x1 && y >= rect.y0 && y < rect.y1;
   }
 };
 
-// What gatherTileInputs replaces: the planes copied pixel by pixel, the
-// inert padding, and tileViewVectors (or the constant view vector).
-void plainGather(const Planes& p, float alpha_scale, const float* eye, const float view[3],
-                 KernelIsa isa, TileShadingInput& in) {
-  for (const TileRun& r : p.runs) {
-    for (int i = 0; i < r.length; ++i) {
-      const size_t q = r.image + size_t(i);
-      const int k = r.slot + i;
-      in.px[k] = p.view.position[0][q];
-      in.py[k] = p.view.position[1][q];
-      in.pz[k] = p.view.position[2][q];
-      in.nx[k] = p.view.normal[0][q];
-      in.ny[k] = p.view.normal[1][q];
-      in.nz[k] = p.view.normal[2][q];
-      in.alpha[k] = alpha_scale * p.view.shininess[q];
-    }
-  }
-  const int padded = (p.n + kTileBlock - 1) / kTileBlock * kTileBlock;
-  for (int i = p.n; i < padded; ++i) {
-    in.px[i] = in.py[i] = in.pz[i] = in.nx[i] = in.ny[i] = 0.0f;
-    in.nz[i] = in.alpha[i] = 1.0f;
-  }
-  in.count = padded;
-  if (eye) {
-    tileViewVectors(isa, eye, in);
-  } else {
-    std::fill_n(in.vx, padded, view[0]);
-    std::fill_n(in.vy, padded, view[1]);
-    std::fill_n(in.vz, padded, view[2]);
-  }
-}
-
-TEST_P(TileGather, GatherEqualsPlainCopiesAndViewVectors) {
+// The vectors cover the span's pixels once each, and say which are covered;
+// the shaded vectors' covered lanes hold the planes' values, and their view
+// vectors are tileViewVectors' for those positions (or the constant view).
+TEST_P(TileGather, GatherSpanHoldsThePlanesAndViewVectorsOfTheCoveredPixels) {
   const KernelIsa isa = GetParam();
   for (uint32_t seed : {1u, 2u, 3u}) {
     const Planes p(seed);
-    ASSERT_GT(p.n, 0);
-    ASSERT_LE(p.n, kMaxTilePixels);
     const float eye[3] = {0.3f, -0.7f, 5.0f}, view[3] = {0.0f, 0.6f, 0.8f};
     for (bool ortho : {false, true}) {
-      for (float alpha_scale : {1.0f, 4.0f}) {
-        auto want = std::make_unique<TileShadingInput>();
-        auto got = std::make_unique<TileShadingInput>();
-        plainGather(p, alpha_scale, ortho ? nullptr : eye, view, isa, *want);
-        gatherTileInputs(isa, p.view, p.runs.data(), int(p.runs.size()), p.n, alpha_scale,
-                         ortho ? nullptr : eye, view, *got);
-        ASSERT_EQ(got->count, want->count);
-        for (int i = 0; i < want->count; ++i) {
-          const float* const w[] = {want->px, want->py, want->pz, want->nx, want->ny,
-                                    want->nz, want->vx, want->vy, want->vz, want->alpha};
-          const float* const g[] = {got->px, got->py, got->pz, got->nx, got->ny,
-                                    got->nz, got->vx, got->vy, got->vz, got->alpha};
-          for (int a = 0; a < 10; ++a)
-            ASSERT_TRUE(sameBits(g[a][i], w[a][i]))
-                << "array " << a << " slot " << i << ": " << g[a][i] << " vs " << w[a][i];
+      const float alpha_scale = ortho ? 4.0f : 1.0f;
+      auto in = std::make_unique<TileShadingInput>();
+      std::vector<TileVector> vectors(kMaxTilePixels);
+      int covered = -1;
+      const int n = gatherSpan(isa, p.view, p.rect, alpha_scale, ortho ? nullptr : eye, view,
+                               *in, vectors.data(), &covered);
+      std::vector<int> seen(p.visibility.size(), 0);
+      int want_covered = 0, shaded_lanes = 0;
+      for (size_t q = 0; q < p.visibility.size(); ++q)
+        want_covered += p.inRect(q) && p.covered(q) ? 1 : 0;
+      EXPECT_EQ(covered, want_covered);
+      // The plain view vectors of every slot's position.
+      auto plain = std::make_unique<TileShadingInput>(*in);
+      tileViewVectors(isa, eye, *plain);
+      for (int j = 0; j < n; ++j) {
+        const TileVector& v = vectors[size_t(j)];
+        for (int lane = 0; lane < 32; ++lane) {
+          if (!(v.lanes >> lane & 1u)) {
+            ASSERT_FALSE(v.covered >> lane & 1u);
+            continue;
+          }
+          const size_t q = v.image + size_t(lane);
+          ASSERT_TRUE(p.inRect(q)) << q;
+          ++seen[q];
+          ASSERT_EQ(bool(v.covered >> lane & 1u), p.covered(q)) << q;
+          if (!p.covered(q)) continue;
+          const int k = v.slot + lane;
+          ++shaded_lanes;
+          ASSERT_LT(k, in->count);
+          const float* const got[7] = {in->px, in->py, in->pz, in->nx, in->ny, in->nz, in->alpha};
+          for (int a = 0; a < 6; ++a) ASSERT_TRUE(sameBits(got[a][k], p.data[a][q])) << a;
+          ASSERT_TRUE(sameBits(in->alpha[k], alpha_scale * p.data[6][q]));
+          const float* const want_v[3] = {ortho ? nullptr : plain->vx, ortho ? nullptr : plain->vy,
+                                          ortho ? nullptr : plain->vz};
+          const float* const got_v[3] = {in->vx, in->vy, in->vz};
+          for (int c = 0; c < 3; ++c)
+            ASSERT_TRUE(sameBits(got_v[c][k], ortho ? view[c] : want_v[c][k])) << c;
         }
       }
+      EXPECT_EQ(shaded_lanes, want_covered);
+      EXPECT_EQ(in->count % kTileBlock, 0);
+      for (size_t q = 0; q < seen.size(); ++q) ASSERT_EQ(seen[q], p.inRect(q) ? 1 : 0) << q;
     }
   }
 }
 
-TEST_P(TileGather, ComposeRunsEqualsComposeOfGatheredMaterials) {
+// composeSpan writes every pixel of the span once: composeTile's colour of
+// the gathered materials, A = 1 and the count at covered pixels, zeros at
+// the others, nothing outside the span.
+TEST_P(TileGather, ComposeSpanWritesTheComposedColourAndZerosElsewhere) {
   const KernelIsa isa = GetParam();
   const Planes p(7);
+  auto in = std::make_unique<TileShadingInput>();
+  std::vector<TileVector> vectors(kMaxTilePixels);
+  int covered = 0;
+  const float eye[3] = {0.3f, -0.7f, 5.0f}, view[3] = {0.0f, 0.0f, 1.0f};
+  const int n = gatherSpan(isa, p.view, p.rect, 1.0f, eye, view, *in, vectors.data(), &covered);
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> u(0.0f, 3.0f);
   auto sums = std::make_unique<TileShadingOutput>();
-  auto m = std::make_unique<TileMaterial>();
-  const int padded = (p.n + kTileBlock - 1) / kTileBlock * kTileBlock;
   for (float* a : {sums->d_r, sums->d_g, sums->d_b, sums->s_r, sums->s_g, sums->s_b, sums->a_r,
                    sums->a_g, sums->a_b})
-    for (int i = 0; i < padded; ++i) a[i] = u(rng);
+    for (int i = 0; i < kTileArray; ++i) a[i] = u(rng);
+  // The plain form: every slot's materials gathered, composeTile.
+  auto m = std::make_unique<TileMaterial>();
   float* const mats[12] = {m->ka_r, m->ka_g, m->ka_b, m->kd_r, m->kd_g, m->kd_b,
                            m->ks_r, m->ks_g, m->ks_b, m->ke_r, m->ke_g, m->ke_b};
-  const float* const planes[12] = {p.view.ka[0], p.view.ka[1], p.view.ka[2], p.view.kd[0],
-                                   p.view.kd[1], p.view.kd[2], p.view.ks[0], p.view.ks[1],
-                                   p.view.ks[2], p.view.ke[0], p.view.ke[1], p.view.ke[2]};
-  for (int c = 0; c < 12; ++c) {
-    std::fill_n(mats[c], padded, 0.0f);
-    for (const TileRun& r : p.runs)
-      for (int i = 0; i < r.length; ++i) mats[c][r.slot + i] = planes[c][r.image + size_t(i)];
+  for (float* a : mats) std::fill_n(a, kTileArray, 0.0f);
+  for (int j = 0; j < n; ++j) {
+    const TileVector& v = vectors[size_t(j)];
+    for (int lane = 0; lane < 32; ++lane)
+      if (v.covered >> lane & 1u)
+        for (int c = 0; c < 12; ++c) mats[c][v.slot + lane] = p.data[7 + c][v.image + size_t(lane)];
   }
   const float ambient[3] = {0.05f, 0.1f, 0.2f};
   auto want = std::make_unique<TileColour>();
-  auto got = std::make_unique<TileColour>();
-  composeTile(isa, ambient, *m, *sums, padded, *want);
-  composeTileRuns(isa, ambient, p.view, p.runs.data(), int(p.runs.size()), *sums, *got);
-  for (const TileRun& r : p.runs) {
-    for (int i = r.slot; i < r.slot + r.length; ++i) {
-      ASSERT_TRUE(sameBits(got->r[i], want->r[i])) << i;
-      ASSERT_TRUE(sameBits(got->g[i], want->g[i])) << i;
-      ASSERT_TRUE(sameBits(got->b[i], want->b[i])) << i;
+  composeTile(isa, ambient, *m, *sums, in->count, *want);
+  for (bool with_count : {false, true}) {
+    std::vector<float> img[5];
+    for (auto& plane : img) plane.assign(p.visibility.size(), -9.0f);
+    const SpanImage image{img[0].data(), img[1].data(), img[2].data(), img[3].data(),
+                          with_count ? img[4].data() : nullptr, 7.0f};
+    composeSpan(isa, ambient, p.view, vectors.data(), n, *sums, image);
+    streamFence();
+    for (int j = 0; j < n; ++j) {
+      const TileVector& v = vectors[size_t(j)];
+      for (int lane = 0; lane < 32; ++lane) {
+        if (!(v.lanes >> lane & 1u)) continue;
+        const size_t q = v.image + size_t(lane);
+        const bool c = v.covered >> lane & 1u;
+        const int k = v.slot + lane;
+        ASSERT_TRUE(sameBits(img[0][q], c ? want->r[k] : 0.0f)) << q;
+        ASSERT_TRUE(sameBits(img[1][q], c ? want->g[k] : 0.0f)) << q;
+        ASSERT_TRUE(sameBits(img[2][q], c ? want->b[k] : 0.0f)) << q;
+        ASSERT_EQ(img[3][q], c ? 1.0f : 0.0f) << q;
+        ASSERT_EQ(img[4][q], with_count ? (c ? 7.0f : 0.0f) : -9.0f) << q;
+      }
     }
+    for (size_t q = 0; q < p.visibility.size(); ++q)
+      if (!p.inRect(q))
+        for (auto& plane : img) ASSERT_EQ(plane[q], -9.0f) << q;
   }
 }
 
