@@ -287,15 +287,26 @@ bool sameTaps(const TextureSlot& a, const TextureSlot& b) {
          __builtin_memcmp(a.level_height, b.level_height, sizeof(a.level_height)) == 0;
 }
 
-// A slot's texels at its taps, as the gathers return them (RGBA8 each).
+// A slot's texels at its taps, as the gathers return them (RGBA8 each):
+// per bilinear tap q, the first level's 8 lanes in the low half and the
+// second level's (when taps.second) in the high half, so that one 16-lane
+// gather and one 16-lane filter serve both levels.
 struct TapTexels {
-  __m256i texel[2][4];
+  __m512i texel[4];
 };
 
-inline __m256i activeLanes(__mmask8 active) {
-  return _mm256_cmpgt_epi32(
-      _mm256_and_si256(_mm256_set1_epi32(active), _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128)),
-      _mm256_setzero_si256());
+// The 16-lane mask of TapTexels: the active lanes in the low half, and in
+// the high half when the second level is read.
+inline __mmask16 levelLanes(const Taps& taps, __mmask8 active) {
+  return __mmask16(active | (taps.second ? unsigned(active) << 8 : 0u));
+}
+
+inline __m512 both(__m256 first, __m256 second) {
+  // 128-bit lanes 0, 1 of first's, then 0, 1 of second's
+  return _mm512_maskz_shuffle_f32x4(0xffff, _mm512_castps256_ps512(first), _mm512_castps256_ps512(second), 0x44);
+}
+inline __m512 mix(__m512 a, __m512 b, __m512 t) {  // glm::mix: a * (1 - t) + b * t
+  return _mm512_add_ps(_mm512_mul_ps(a, _mm512_sub_ps(_mm512_set1_ps(1.0f), t)), _mm512_mul_ps(b, t));
 }
 
 // The gathers alone: the resolve issues every slot's before it filters any,
@@ -303,38 +314,39 @@ inline __m256i activeLanes(__mmask8 active) {
 // gathers left about half the textured time waiting on memory).
 void gatherTaps(const TextureSlot& slot, const Taps& taps, __mmask8 active, TapTexels& out) {
   const int* const texels = reinterpret_cast<const int*>(slot.texture->texels.data());
-  const __m256i lanes = activeLanes(active);
-  for (int k = 0; k < (taps.second ? 2 : 1); ++k)
-    for (int q = 0; q < 4; ++q)
-      out.texel[k][q] = _mm256_mask_i32gather_epi32(_mm256_setzero_si256(), texels, taps.offset[k][q], lanes, 1);
+  const __mmask16 lanes = levelLanes(taps, active);
+  for (int q = 0; q < 4; ++q) {
+    const __m256i second = taps.second ? taps.offset[1][q] : _mm256_setzero_si256();
+    const __m512i offsets =
+        _mm512_maskz_shuffle_i32x4(0xffff, _mm512_castsi256_si512(taps.offset[0][q]), _mm512_castsi256_si512(second), 0x44);
+    out.texel[q] = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), lanes, offsets, texels, 1);
+  }
 }
 
 // The slot's linear channels (bit c of channels: channel c wanted) from its
-// gathered texels.
+// gathered texels: each level's bilinear blend in its half of one 16-lane
+// vector, then the blend of the two levels (the scalar sampler's order).
 void filterTexels(const TextureSlot& slot, const Taps& taps, const TapTexels& in, __mmask8 active,
                   unsigned channels, __m256 out[4]) {
   const bool srgb = slot.texture->color_space == ColorSpace::Srgb;
-  const __m256 lanes_f = _mm256_castsi256_ps(activeLanes(active));
-  const __m256i byte = _mm256_set1_epi32(0xff);
-  const __m256 inv255 = _mm256_set1_ps(1.0f / 255.0f);
-  __m256 level[2][4];
-  for (int k = 0; k < (taps.second ? 2 : 1); ++k) {
-    for (int c = 0; c < 4; ++c) {
-      if (!(channels >> c & 1)) continue;
-      __m256 v[4];
-      for (int q = 0; q < 4; ++q) {
-        const __m256i code = _mm256_and_si256(_mm256_srli_epi32(in.texel[k][q], 8 * c), byte);
-        v[q] = (srgb && c < 3)
-                   ? _mm256_mask_i32gather_ps(_mm256_setzero_ps(), kSrgbToLinear.data(), code, lanes_f, 4)
-                   : _mm256_mul_ps(_mm256_cvtepi32_ps(code), inv255);
-      }
-      // sampleLevel: mix(mix(t00, t10, ax), mix(t01, t11, ax), ay)
-      level[k][c] = mix(mix(v[0], v[1], taps.ax[k]), mix(v[2], v[3], taps.ax[k]), taps.ay[k]);
-    }
-  }
+  const __mmask16 lanes = levelLanes(taps, active);
+  const __m512i byte = _mm512_set1_epi32(0xff);
+  const __m512 inv255 = _mm512_set1_ps(1.0f / 255.0f);
+  const __m512 ax = both(taps.ax[0], taps.second ? taps.ax[1] : taps.ax[0]);
+  const __m512 ay = both(taps.ay[0], taps.second ? taps.ay[1] : taps.ay[0]);
   for (int c = 0; c < 4; ++c) {
     if (!(channels >> c & 1)) continue;
-    out[c] = taps.second ? mix(level[0][c], level[1][c], taps.f) : level[0][c];
+    __m512 v[4];
+    for (int q = 0; q < 4; ++q) {
+      const __m512i code = _mm512_and_si512(_mm512_srli_epi32(in.texel[q], unsigned(8 * c)), byte);
+      v[q] = (srgb && c < 3)
+                 ? _mm512_mask_i32gather_ps(_mm512_setzero_ps(), lanes, code, kSrgbToLinear.data(), 4)
+                 : _mm512_mul_ps(_mm512_cvtepi32_ps(code), inv255);
+    }
+    // sampleLevel: mix(mix(t00, t10, ax), mix(t01, t11, ax), ay), per level
+    const __m512 level = mix(mix(v[0], v[1], ax), mix(v[2], v[3], ax), ay);
+    const __m256 first = _mm512_castps512_ps256(level);
+    out[c] = taps.second ? mix(first, _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(level), 1)), taps.f) : first;
   }
 }
 
