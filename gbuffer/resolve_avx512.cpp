@@ -1,7 +1,13 @@
 // The resolve kernel for AVX-512 (flags on this file only, in
 // gbuffer/CMakeLists.txt). Every expression mirrors one in resolveTile's
 // scalar loop (gbuffer/resolve.cpp); the comments name it.
+// GCC 12 reports its own _mm512_undefined_* placeholders inside the
+// intrinsics as uninitialized once they are inlined (GCC bug 105593); the
+// pragma covers the header's lines only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
+#pragma GCC diagnostic pop
 
 #include <cmath>
 #include <cstddef>
@@ -116,19 +122,34 @@ inline __m256 reduce(__m256 t, Wrap w) {
   return select(big, r, t);
 }
 
-inline __m256i lookup(__m256i index, const int32_t* table) {  // table[index], index in [0, 16)
-  const __m256i lo = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(table)), index);
-  const __m256i hi = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(table + 8)), index);
-  return select(_mm256_cmpgt_epi32(index, _mm256_set1_epi32(7)), hi, lo);
+// 16 lanes from two halves of 8: the first's in the low half, the second's
+// in the high half (128-bit lanes 0, 1 of each).
+inline __m512 both(__m256 first, __m256 second) {
+  return _mm512_shuffle_f32x4(_mm512_castps256_ps512(first), _mm512_castps256_ps512(second), 0x44);
+}
+inline __m512i both(__m256i first, __m256i second) {
+  return _mm512_shuffle_i32x4(_mm512_castsi256_si512(first), _mm512_castsi256_si512(second), 0x44);
+}
+inline __m256i upper(__m512i v) { return _mm512_extracti64x4_epi64(v, 1); }
+inline __m256 upper(__m512 v) { return _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1)); }
+
+// wrapIndex on 16 lanes: indices already in [0, n) (nearly all) stay; the
+// rest wrap as the 8-lane version wraps each half.
+inline __m512i wrapIndex(__m512i i, __m512i n, Wrap w) {
+  if (_mm512_cmplt_epu32_mask(i, n) == 0xffff) return i;
+  return both(wrapIndex(_mm512_castsi512_si256(i), _mm512_castsi512_si256(n), w),
+              wrapIndex(upper(i), upper(n), w));
 }
 
 // Where one slot's lanes read: up to two levels (f blends the second), per
 // level the byte offsets of the bilinear quad's texels (x0 y0, x1 y0, x0 y1,
 // x1 y1) and its fractions; a nearest lane reads one texel four times with
-// zero fractions, which the blends return exactly.
+// zero fractions, which the blends return exactly. 16 lanes: the first
+// level's 8 in the low half, the second's in the high half (when second;
+// otherwise it repeats the first and is not read).
 struct Taps {
-  __m256i offset[2][4];
-  __m256 ax[2], ay[2];
+  __m512i offset[4];
+  __m512 ax, ay;
   __m256 f;
   bool second = false;  // some lane blends the second level
 };
@@ -227,50 +248,57 @@ Taps computeTaps(const TextureSlot& slot, const SlotUv& uv, __mmask8 active, Lod
   const bool any_nearest = (_mm256_movemask_ps(nearest) & active) != 0;
   const bool any_linear = (~_mm256_movemask_ps(nearest) & active) != 0;
   const __m256 u = reduce(uv.u, s.wrap_s), v = reduce(uv.v, s.wrap_t);
-  const __m256 half = _mm256_set1_ps(0.5f);
-  const __m256i one_i = _mm256_set1_epi32(1);
-  for (int k = 0; k < (taps.second ? 2 : 1); ++k) {
-    const __m256i level = k == 0 ? l0 : l1;
-    const __m256i wl = lookup(level, slot.level_width), hl = lookup(level, slot.level_height);
-    const __m256i ol = lookup(level, slot.level_offset);
-    const __m256 wf = _mm256_cvtepi32_ps(wl), hf = _mm256_cvtepi32_ps(hl);
-    __m256i xa = _mm256_setzero_si256(), xb = xa, ya = xa, yb = xa;
-    __m256 ax = zero, ay = zero;
-    if (any_linear) {
-      const __m256 fx = _mm256_sub_ps(_mm256_mul_ps(u, wf), half);
-      const __m256 fy = _mm256_sub_ps(_mm256_mul_ps(v, hf), half);
-      const __m256 x0f = _mm256_floor_ps(fx), y0f = _mm256_floor_ps(fy);
-      ax = _mm256_sub_ps(fx, x0f);
-      ay = _mm256_sub_ps(fy, y0f);
-      const __m256i x0 = _mm256_cvttps_epi32(x0f), y0 = _mm256_cvttps_epi32(y0f);
-      xa = wrapIndex(x0, wl, s.wrap_s);
-      xb = wrapIndex(_mm256_add_epi32(x0, one_i), wl, s.wrap_s);
-      ya = wrapIndex(y0, hl, s.wrap_t);
-      yb = wrapIndex(_mm256_add_epi32(y0, one_i), hl, s.wrap_t);
-    }
-    if (any_nearest) {
-      const __m256i xn = wrapIndex(_mm256_cvttps_epi32(_mm256_floor_ps(_mm256_mul_ps(u, wf))), wl, s.wrap_s);
-      const __m256i yn = wrapIndex(_mm256_cvttps_epi32(_mm256_floor_ps(_mm256_mul_ps(v, hf))), hl, s.wrap_t);
-      const __m256i near_i = _mm256_castps_si256(nearest);
-      xa = select(near_i, xn, xa);
-      xb = select(near_i, xn, xb);
-      ya = select(near_i, yn, ya);
-      yb = select(near_i, yn, yb);
-      ax = _mm256_andnot_ps(nearest, ax);
-      ay = _mm256_andnot_ps(nearest, ay);
-    }
-    // (y w + x) * 4 bytes past the level's offset.
-    const __m256i row_a = _mm256_mullo_epi32(ya, wl), row_b = _mm256_mullo_epi32(yb, wl);
-    auto at = [&](__m256i row, __m256i x) {
-      return _mm256_add_epi32(ol, _mm256_slli_epi32(_mm256_add_epi32(row, x), 2));
-    };
-    taps.offset[k][0] = at(row_a, xa);
-    taps.offset[k][1] = at(row_a, xb);
-    taps.offset[k][2] = at(row_b, xa);
-    taps.offset[k][3] = at(row_b, xb);
-    taps.ax[k] = ax;
-    taps.ay[k] = ay;
+  const __m512 half = _mm512_set1_ps(0.5f);
+  const __m512i one_i = _mm512_set1_epi32(1);
+  // Both levels at once, the level's size and offset looked up per lane
+  // (the tables hold kSimdLevels = 16 entries: one permute each).
+  static_assert(TextureSlot::kSimdLevels == 16);
+  const __m512i level = both(l0, l1);
+  const __m512i wl = _mm512_permutexvar_epi32(level, _mm512_loadu_si512(slot.level_width));
+  const __m512i hl = _mm512_permutexvar_epi32(level, _mm512_loadu_si512(slot.level_height));
+  const __m512i ol = _mm512_permutexvar_epi32(level, _mm512_loadu_si512(slot.level_offset));
+  const __m512 wf = _mm512_cvtepi32_ps(wl), hf = _mm512_cvtepi32_ps(hl);
+  const __m512 u2 = both(u, u), v2 = both(v, v);
+  __m512i xa = _mm512_setzero_si512(), xb = xa, ya = xa, yb = xa;
+  __m512 ax = _mm512_setzero_ps(), ay = ax;
+  if (any_linear) {
+    const __m512 fx = _mm512_sub_ps(_mm512_mul_ps(u2, wf), half);
+    const __m512 fy = _mm512_sub_ps(_mm512_mul_ps(v2, hf), half);
+    const __m512 x0f = _mm512_roundscale_ps(fx, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    const __m512 y0f = _mm512_roundscale_ps(fy, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    ax = _mm512_sub_ps(fx, x0f);
+    ay = _mm512_sub_ps(fy, y0f);
+    const __m512i x0 = _mm512_cvttps_epi32(x0f), y0 = _mm512_cvttps_epi32(y0f);
+    xa = wrapIndex(x0, wl, s.wrap_s);
+    xb = wrapIndex(_mm512_add_epi32(x0, one_i), wl, s.wrap_s);
+    ya = wrapIndex(y0, hl, s.wrap_t);
+    yb = wrapIndex(_mm512_add_epi32(y0, one_i), hl, s.wrap_t);
   }
+  if (any_nearest) {
+    const __m512 xf = _mm512_roundscale_ps(_mm512_mul_ps(u2, wf), _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    const __m512 yf = _mm512_roundscale_ps(_mm512_mul_ps(v2, hf), _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
+    const __m512i xn = wrapIndex(_mm512_cvttps_epi32(xf), wl, s.wrap_s);
+    const __m512i yn = wrapIndex(_mm512_cvttps_epi32(yf), hl, s.wrap_t);
+    const unsigned lanes = unsigned(_mm256_movemask_ps(nearest));
+    const __mmask16 near = __mmask16(lanes | lanes << 8);
+    xa = _mm512_mask_mov_epi32(xa, near, xn);
+    xb = _mm512_mask_mov_epi32(xb, near, xn);
+    ya = _mm512_mask_mov_epi32(ya, near, yn);
+    yb = _mm512_mask_mov_epi32(yb, near, yn);
+    ax = _mm512_maskz_mov_ps(__mmask16(~near), ax);
+    ay = _mm512_maskz_mov_ps(__mmask16(~near), ay);
+  }
+  // (y w + x) * 4 bytes past the level's offset.
+  const __m512i row_a = _mm512_mullo_epi32(ya, wl), row_b = _mm512_mullo_epi32(yb, wl);
+  auto at = [&](__m512i row, __m512i x) {
+    return _mm512_add_epi32(ol, _mm512_slli_epi32(_mm512_add_epi32(row, x), 2));
+  };
+  taps.offset[0] = at(row_a, xa);
+  taps.offset[1] = at(row_a, xb);
+  taps.offset[2] = at(row_b, xa);
+  taps.offset[3] = at(row_b, xb);
+  taps.ax = ax;
+  taps.ay = ay;
   return taps;
 }
 
@@ -301,10 +329,6 @@ inline __mmask16 levelLanes(const Taps& taps, __mmask8 active) {
   return __mmask16(active | (taps.second ? unsigned(active) << 8 : 0u));
 }
 
-inline __m512 both(__m256 first, __m256 second) {
-  // 128-bit lanes 0, 1 of first's, then 0, 1 of second's
-  return _mm512_maskz_shuffle_f32x4(0xffff, _mm512_castps256_ps512(first), _mm512_castps256_ps512(second), 0x44);
-}
 inline __m512 mix(__m512 a, __m512 b, __m512 t) {  // glm::mix: a * (1 - t) + b * t
   return _mm512_add_ps(_mm512_mul_ps(a, _mm512_sub_ps(_mm512_set1_ps(1.0f), t)), _mm512_mul_ps(b, t));
 }
@@ -315,12 +339,8 @@ inline __m512 mix(__m512 a, __m512 b, __m512 t) {  // glm::mix: a * (1 - t) + b 
 void gatherTaps(const TextureSlot& slot, const Taps& taps, __mmask8 active, TapTexels& out) {
   const int* const texels = reinterpret_cast<const int*>(slot.texture->texels.data());
   const __mmask16 lanes = levelLanes(taps, active);
-  for (int q = 0; q < 4; ++q) {
-    const __m256i second = taps.second ? taps.offset[1][q] : _mm256_setzero_si256();
-    const __m512i offsets =
-        _mm512_maskz_shuffle_i32x4(0xffff, _mm512_castsi256_si512(taps.offset[0][q]), _mm512_castsi256_si512(second), 0x44);
-    out.texel[q] = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), lanes, offsets, texels, 1);
-  }
+  for (int q = 0; q < 4; ++q)
+    out.texel[q] = _mm512_mask_i32gather_epi32(_mm512_setzero_si512(), lanes, taps.offset[q], texels, 1);
 }
 
 // The slot's linear channels (bit c of channels: channel c wanted) from its
@@ -332,8 +352,7 @@ void filterTexels(const TextureSlot& slot, const Taps& taps, const TapTexels& in
   const __mmask16 lanes = levelLanes(taps, active);
   const __m512i byte = _mm512_set1_epi32(0xff);
   const __m512 inv255 = _mm512_set1_ps(1.0f / 255.0f);
-  const __m512 ax = both(taps.ax[0], taps.second ? taps.ax[1] : taps.ax[0]);
-  const __m512 ay = both(taps.ay[0], taps.second ? taps.ay[1] : taps.ay[0]);
+  const __m512 ax = taps.ax, ay = taps.ay;
   for (int c = 0; c < 4; ++c) {
     if (!(channels >> c & 1)) continue;
     __m512 v[4];
@@ -346,7 +365,7 @@ void filterTexels(const TextureSlot& slot, const Taps& taps, const TapTexels& in
     // sampleLevel: mix(mix(t00, t10, ax), mix(t01, t11, ax), ay), per level
     const __m512 level = mix(mix(v[0], v[1], ax), mix(v[2], v[3], ax), ay);
     const __m256 first = _mm512_castps512_ps256(level);
-    out[c] = taps.second ? mix(first, _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(level), 1)), taps.f) : first;
+    out[c] = taps.second ? mix(first, upper(level), taps.f) : first;
   }
 }
 
