@@ -220,7 +220,10 @@ Taps computeTaps(const TextureSlot& slot, const SlotUv& uv, __mmask8 active, Lod
         lod[i] = cache.lod[i];
         continue;
       }
-      lod[i] = std::fmin(0.5f * std::log2(r2[i]), max_level);
+      // std::fmin without its call: r2 > 1 here, so the log is positive
+      // (+inf for an infinite r2), never NaN, and fmin is the plain minimum.
+      const float full = 0.5f * std::log2(r2[i]);
+      lod[i] = full < max_level ? full : max_level;
       cache.rho2[i] = r2[i];
       cache.lod[i] = lod[i];
       cache.valid |= __mmask8(1u << i);
