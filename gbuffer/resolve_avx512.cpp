@@ -356,8 +356,17 @@ void filterTexels(const TextureSlot& slot, const Taps& taps, const TapTexels& in
   const __m512i byte = _mm512_set1_epi32(0xff);
   const __m512 inv255 = _mm512_set1_ps(1.0f / 255.0f);
   const __m512 ax = taps.ax, ay = taps.ay;
+  // A channel whose codes are 0 at every tap of every lane filters to +0
+  // exactly (sRGB and linear 0 decode to +0, and the blends' weights are
+  // finite and >= 0): the helmet's emissive texture is mostly black.
+  const __m512i any = _mm512_or_si512(_mm512_or_si512(in.texel[0], in.texel[1]),
+                                      _mm512_or_si512(in.texel[2], in.texel[3]));
   for (int c = 0; c < 4; ++c) {
     if (!(channels >> c & 1)) continue;
+    if (_mm512_mask_test_epi32_mask(lanes, any, _mm512_set1_epi32(int(0xffu << (8 * c)))) == 0) {
+      out[c] = _mm256_setzero_ps();
+      continue;
+    }
     __m512 v[4];
     for (int q = 0; q < 4; ++q) {
       const __m512i code = _mm512_and_si512(_mm512_srli_epi32(in.texel[q], unsigned(8 * c)), byte);

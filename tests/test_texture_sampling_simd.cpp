@@ -84,17 +84,40 @@ float randomDerivative(std::mt19937& rng) {
   return (unit(rng) < 0.5f ? -1.0f : 1.0f) * std::exp2(-14.0f + 18.0f * unit(rng));
 }
 
-TEST(TextureSamplingSimd, KernelSamplerGivesTheScalarSamplersBits) {
-  if (!kernelAvailable()) GTEST_SKIP() << "no AVX-512 resolve kernel in this build or on this CPU";
-  std::mt19937 rng(1234u);
+// Random texels, except that each channel is 0 in 4x4 blocks (two blocks
+// in three, a different pattern per channel): black regions as in the
+// helmet's emissive map, where whole footprints read only zero codes.
+std::shared_ptr<const Texture> blockyTexture(std::mt19937& rng, int w, int h, ColorSpace cs) {
+  std::vector<uint8_t> rgba(size_t(w) * size_t(h) * 4);
+  std::uniform_int_distribution<int> byte(1, 255);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < 4; ++c)
+        rgba[(size_t(y) * size_t(w) + size_t(x)) * 4 + size_t(c)] =
+            (x / 4 + y / 4 + c) % 3 == 0 ? uint8_t(byte(rng)) : uint8_t(0);
+  return std::make_shared<const Texture>(makeTexture(rgba.data(), w, h, cs));
+}
+
+using TextureMaker = std::shared_ptr<const Texture> (*)(std::mt19937&, int, int, ColorSpace);
+
+struct SamplerComparison {
+  size_t compared = 0, minified = 0;
+  size_t zero = 0;  // channels that sampled to exactly 0
+};
+
+// sampleSlotAvx512 against sampleSlot, bit for bit, on textures of many
+// sizes (non-power-of-two, 1xN) from make, every wrap mode and filter, with
+// and without mips and transforms, at random (also far and non-finite) uv.
+void compareWithScalarSampler(std::mt19937& rng, TextureMaker make, SamplerComparison& out) {
   const int sizes[][2] = {{1, 1}, {2, 2}, {3, 5}, {64, 64}, {300, 37}, {16, 128}, {7, 1}};
   const Wrap wraps[] = {Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat};
   const Filter filters[] = {Filter::Nearest, Filter::Linear};
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  size_t compared = 0, minified = 0;
+  size_t& compared = out.compared;
+  size_t& minified = out.minified;
   for (const auto& size : sizes) {
     for (ColorSpace cs : {ColorSpace::Linear, ColorSpace::Srgb}) {
-      std::vector<std::shared_ptr<const Texture>> textures = {randomTexture(rng, size[0], size[1], cs)};
+      std::vector<std::shared_ptr<const Texture>> textures = {make(rng, size[0], size[1], cs)};
       for (int config = 0; config < 48; ++config) {
         TextureRef ref;
         ref.texture = 0;
@@ -134,6 +157,7 @@ TEST(TextureSamplingSimd, KernelSamplerGivesTheScalarSamplersBits) {
             const Vec4 expected =
                 sampleSlot(slot, Vec2(u[i], v[i]), Vec2(dudx[i], dvdx[i]), Vec2(dudy[i], dvdy[i]));
             for (int c = 0; c < 4; ++c) {
+              out.zero += bits(expected[c]) == 0;
               ASSERT_EQ(bits(rgba[c * 8 + i]), bits(expected[c]))
                   << "texture " << size[0] << "x" << size[1] << (cs == ColorSpace::Srgb ? " sRGB" : "")
                   << ", config " << config << ", channel " << c << ": uv (" << u[i] << ", " << v[i]
@@ -149,8 +173,28 @@ TEST(TextureSamplingSimd, KernelSamplerGivesTheScalarSamplersBits) {
       }
     }
   }
-  EXPECT_GT(compared, 50000u);
-  EXPECT_GT(minified, compared / 4);  // the mip levels were exercised, not only level 0
+}
+
+TEST(TextureSamplingSimd, KernelSamplerGivesTheScalarSamplersBits) {
+  if (!kernelAvailable()) GTEST_SKIP() << "no AVX-512 resolve kernel in this build or on this CPU";
+  std::mt19937 rng(1234u);
+  SamplerComparison result;
+  compareWithScalarSampler(rng, randomTexture, result);
+  EXPECT_GT(result.compared, 50000u);
+  EXPECT_GT(result.minified, result.compared / 4);  // the mip levels were exercised, not only level 0
+}
+
+// Footprints that read only zero codes in a channel (the kernel's shortcut
+// for them) and footprints beside them still get the scalar sampler's bits.
+TEST(TextureSamplingSimd, KernelSamplerGivesTheScalarSamplersBitsInBlackRegions) {
+  if (!kernelAvailable()) GTEST_SKIP() << "no AVX-512 resolve kernel in this build or on this CPU";
+  std::mt19937 rng(99u);
+  SamplerComparison result;
+  compareWithScalarSampler(rng, blockyTexture, result);
+  EXPECT_GT(result.compared, 50000u);
+  // Both kinds of channel were sampled: exact zeros and others.
+  EXPECT_GT(result.zero, result.compared / 10);
+  EXPECT_LT(result.zero, result.compared * 3);
 }
 
 template <class T>
