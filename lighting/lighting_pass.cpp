@@ -212,7 +212,8 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
     const int span_tiles = std::max(1, kMaxSpanWidth / grid.tile);
     // One task per row of tiles, walked band by band: a band's lines are
     // touched (loaded in memory order), then its part of every tile shaded.
-    // (Touching the next band while shading this one measured the same.)
+    // (Touching the next band while shading this one measured the same;
+    // software prefetches of it, spread over the spans, no better.)
     std::atomic<uint32_t> touched{0};
     tbb::parallel_for(0, grid.tiles_y, [&](int ty) {
       const ScopedFlushDenormals no_denormals;  // core/denormals.h: 2x in the kernel

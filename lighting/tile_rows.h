@@ -10,7 +10,9 @@
 // band's lines that way first (touchLines), then shades the band's tiles.
 // The image is written once and not read back by the pass:
 // its whole lines go out as streaming stores (no read for ownership, not
-// kept in the cache), the partial lines at a row's ends as ordinary stores.
+// kept in the cache), the partial lines at a row's ends as ordinary stores
+// (storeRowStreaming here, the pattern bench_kernels measures; the pass's
+// own writes are composeSpan's, lighting/shade_tile.h, in the kernel's ISA).
 // streamFence() must follow a task's streaming stores before another
 // thread may read them (they are weakly ordered).
 //
