@@ -68,6 +68,15 @@ class Plane {
     const detail::PlaneMemory fresh = reallocate(n);
     if (fresh.data) detail::touchPlane(data_, n * sizeof(T), fresh.zeroed);
   }
+  // As resizeUninitialized, but fresh memory is not first touched here: the
+  // pass that writes it faults each page in where it first writes, and a
+  // page it never writes stays unmapped (reading it gives zeros). Returns
+  // whether every element now has all bits zero (fresh memory from the
+  // kernel); false when the size was kept or the memory was reused.
+  bool resizeUntouched(size_t n) {
+    const detail::PlaneMemory fresh = reallocate(n);
+    return fresh.data != nullptr && fresh.zeroed;
+  }
   void clear() { reallocate(0); }
 
   size_t size() const { return size_; }
