@@ -23,24 +23,29 @@ void GBuffer::allocate(int w, int h, bool with_gouraud) {
   }
 }
 
-void GBuffer::reshape(int w, int h, bool with_gouraud) {
+bool GBuffer::reshape(int w, int h, bool with_gouraud) {
   const size_t n = size_t(w) * size_t(h);
   const bool same = w == width && h == height && depth.size() == n && shininess.size() == n &&
                     (with_gouraud ? gouraud.x.size() == n : gouraud.x.empty());
-  if (same) return;
-  // A new shape: every plane's memory is first touched (in parallel, on huge
-  // pages), not filled: the G-buffer pass writes every plane at every pixel,
-  // and clearing 182 MB first was a second full write of it.
+  if (same) return false;
+  // A new shape: the planes are neither filled nor first touched. The pass
+  // writes every plane at every pixel, so clearing 182 MB first was a second
+  // full write of it; and touching it all ahead (in parallel) faulted in the
+  // pages of planes that, on fresh memory, hold nothing but empty pixels
+  // there (the rows above a horizon) and need not be written at all.
   width = w;
   height = h;
-  for (Plane<float>* p : {&depth, &view_depth, &shininess}) p->resizeUninitialized(n);
-  visibility.resizeUninitialized(n);
-  for (Plane3* p : {&position, &normal, &ka, &kd, &ks, &ke}) p->resizeUninitialized(n);
+  depth.resizeUntouched(n);
+  visibility.resizeUntouched(n);
+  view_depth.resizeUntouched(n);
+  bool zeroed = shininess.resizeUntouched(n);
+  for (Plane3* p : {&position, &normal, &ka, &kd, &ks, &ke}) zeroed = p->resizeUntouched(n) && zeroed;
   if (with_gouraud) {
-    gouraud.resizeUninitialized(n);
+    zeroed = gouraud.resizeUntouched(n) && zeroed;
   } else {
     gouraud = Plane3{};  // frees the planes
   }
+  return zeroed;
 }
 
 }  // namespace tessera

@@ -29,13 +29,10 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
   GBufferPassStats stats;
   raster::PassClock clock;
   const Stopwatch start;
-  {
-    // A fresh buffer is filled (first touched) in parallel by core/plane; a
-    // reused one is left as it is, since each tile task clears and writes
-    // its own pixels. The parallel fill is not counted as busy: conservative.
-    raster::BusyScope busy(&clock);
-    gbuffer.reshape(camera.width, camera.height, settings.gouraud);
-  }
+  // Neither a fresh buffer nor a reused one is filled: each tile task clears
+  // and writes its own pixels (faulting fresh pages in as it goes), and on
+  // fresh memory leaves the zeros of empty pixels as they are.
+  const bool planes_zero = gbuffer.reshape(camera.width, camera.height, settings.gouraud);
   stats.allocate_ms = start.ms();
 
   Stopwatch t0;
@@ -59,7 +56,7 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
         !settings.only.intersects(PixelRect{rect.x0, rect.y0, rect.x1, rect.y1})) {
       raster::clearTile(rect, gbuffer);  // then the resolve writes the empty values
       raster::resolveTile(geometry, camera, rect, gbuffer,
-                          settings.isa == raster::RasterIsa::Avx512);
+                          settings.isa == raster::RasterIsa::Avx512, planes_zero);
       return;
     }
     {
@@ -70,7 +67,7 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
     }
     raster::BusyScope resolve(&resolve_clock);
     raster::resolveTile(geometry, camera, raster::tileRect(grid, tile), gbuffer,
-                        settings.isa == raster::RasterIsa::Avx512);
+                        settings.isa == raster::RasterIsa::Avx512, planes_zero);
   });
   stats.raster_ms = t0.ms();
   stats.fragments = fragments.load();

@@ -11,6 +11,7 @@
 
 #include "core/cpu_features.h"
 #include "core/isa.h"
+#include "gbuffer/primitive_table.h"
 #include "gbuffer/resolve_kernel.h"
 #include "gbuffer/surface_coefficients.h"
 
@@ -277,73 +278,48 @@ void texturedSurface(const PrimitiveResolve& pr, const UvFootprint& fp, const DV
   }
 }
 
-// The primitives a tile's pixels show, each prepared once, and for every
-// pixel of the tile the index of its primitive's entry. A 64x64 tile of
-// tiny triangles shows several hundred primitives whose ids span thousands
-// (a sphere's rings), so a cache indexed by id modulo its size thrashed
-// (measured: 2.2 preparations per visible primitive and tile, plus as many
-// again on conflicts); an open-addressing table finds each distinct
-// primitive once. One per thread, reused from tile to tile: a stamp per
-// tile marks the table's live slots, so nothing is cleared.
+// The primitives a tile's pixels show (gbuffer/primitive_table.h), each
+// prepared once, and for every pixel of the tile the index of its
+// primitive's entry.
 class TilePrimitives {
  public:
   // Scans rect's visibility, numbers its distinct primitives in first-seen
   // order and prepares them (the preparations are independent, so their
-  // cache misses on the vertex arrays overlap, and are prefetched).
+  // cache misses on the vertex arrays overlap, and are prefetched). With
+  // simd, the rows are scanned by the AVX-512 scan (the same numbers).
   void prepare(const FrameGeometry& g, const FrameCamera& camera, bool perspective, bool gouraud,
-               const uint32_t* visibility, size_t stride, const TileRect& rect) {
+               const uint32_t* visibility, size_t stride, const TileRect& rect, bool simd) {
     const int w = rect.x1 - rect.x0, h = rect.y1 - rect.y0;
     const size_t pixels = size_t(w) * size_t(h);
     if (index_.size() < pixels) index_.resize(pixels);
-    size_t table_size = 64;
-    while (table_size < 2 * pixels) table_size *= 2;  // load factor at most 1/2
-    if (table_.size() < table_size) {  // grows only: edge tiles reuse an interior tile's table
-      table_.assign(table_size, Slot{});
-      stamp_ = 0;
-    }
-    table_size = table_.size();
-    if (++stamp_ == 0) {  // wrapped: every slot's stamp could look live
-      std::fill(table_.begin(), table_.end(), Slot{});
-      stamp_ = 1;
-    }
-    const int bits = __builtin_ctzll(table_size);
-    const size_t mask = table_size - 1;
-    order_.clear();
+    table_.begin();
     for (int y = 0; y < h; ++y) {
       const uint32_t* const row = visibility + size_t(rect.y0 + y) * stride + size_t(rect.x0);
       int32_t* const out = index_.data() + size_t(y) * size_t(w);
-      for (int x = 0; x < w; ++x) {
-        const uint32_t vis = row[x];
-        if (!isCovered(vis)) {
-          out[x] = -1;
-          continue;
-        }
-        size_t slot = (vis * 0x9E3779B1u) >> (32 - bits);  // Fibonacci hashing
-        while (table_[slot].stamp == stamp_ && table_[slot].visibility != vis)
-          slot = (slot + 1) & mask;
-        Slot& s = table_[slot];
-        if (s.stamp != stamp_) {
-          s = Slot{vis, stamp_, int32_t(order_.size())};
-          order_.push_back(vis);
-        }
-        out[x] = s.entry;
+#if TESSERA_HAVE_AVX512
+      if (simd) {
+        indexRowAvx512(row, w, table_, out);
+        continue;
       }
+#endif
+      indexRow(row, w, table_, out);
     }
-    const size_t n = order_.size();
+    const std::vector<uint32_t>& order = table_.order();
+    const size_t n = order.size();
     if (entries_.size() < n) entries_.resize(n);
     const uint32_t* const vertices = g.vertices.data();
     constexpr size_t kIndexAhead = 16, kVertexAhead = 8;
     for (size_t k = 0; k < n; ++k) {
       if (k + kIndexAhead < n)
-        __builtin_prefetch(vertices + 3 * size_t(primitiveOf(order_[k + kIndexAhead])));
+        __builtin_prefetch(vertices + 3 * size_t(primitiveOf(order[k + kIndexAhead])));
       if (k + kVertexAhead < n) {
-        const uint32_t* idx = vertices + 3 * size_t(primitiveOf(order_[k + kVertexAhead]));
+        const uint32_t* idx = vertices + 3 * size_t(primitiveOf(order[k + kVertexAhead]));
         for (int v = 0; v < 3; ++v) {
           __builtin_prefetch(&g.world_position[idx[v]]);
           __builtin_prefetch(&g.world_normal[idx[v]]);
         }
       }
-      preparePrimitive(g, camera, perspective, gouraud, order_[k], entries_[k]);
+      preparePrimitive(g, camera, perspective, gouraud, order[k], entries_[k]);
     }
     width_ = w;
     x0_ = rect.x0;
@@ -363,14 +339,7 @@ class TilePrimitives {
   }
 
  private:
-  struct Slot {
-    uint32_t visibility = kNoPrimitive;
-    uint32_t stamp = 0;
-    int32_t entry = -1;
-  };
-  std::vector<Slot> table_;
-  uint32_t stamp_ = 0;
-  std::vector<uint32_t> order_;          // distinct visibilities, first seen first
+  PrimitiveTable table_;
   std::vector<PrimitiveResolve> entries_;
   std::vector<int32_t> index_;           // per pixel of the tile, row-major
   int width_ = 0, x0_ = 0, y0_ = 0;
@@ -429,6 +398,31 @@ void streamRows(float* const* dst, size_t row, const float* stage, size_t stride
   }
 #endif
   for (int k = 0; k < count; ++k) streamRow(dst[k] + row, stage + size_t(k) * stride, n);
+}
+
+// Copies stage planes [1, count) only over the 64-byte lines of the G-buffer
+// that show a primitive (bit i of covered: pixel i), plane 0 (the view
+// depth, +inf where empty) over all n: for planes whose other lines hold
+// their empty value, zero, already. Every plane has the same alignment (each
+// starts on a cache line), so the lines fall alike in all of them.
+void streamCoveredLines(float* const* dst, size_t row, const float* stage, size_t stride,
+                        int count, int n, uint64_t covered) {
+  streamRows(dst, row, stage, stride, 1, n);
+  constexpr int kLine = 16;  // floats per 64-byte line
+  const int head = int((reinterpret_cast<uintptr_t>(dst[1] + row) & 63) / sizeof(float));
+  int run = -1;  // the first pixel of the run of lines to stream, or -1
+  for (int s = 0; s < n;) {
+    const int e = std::min(n, s == 0 && head != 0 ? kLine - head : s + kLine);
+    const bool shows = ((covered >> s) & ((uint64_t(1) << (e - s)) - 1)) != 0;
+    if (shows && run < 0) run = s;
+    if (!shows && run >= 0) {
+      streamRows(dst + 1, row + size_t(run), stage + stride + size_t(run), stride, count - 1, s - run);
+      run = -1;
+    }
+    s = e;
+  }
+  if (run >= 0)
+    streamRows(dst + 1, row + size_t(run), stage + stride + size_t(run), stride, count - 1, n - run);
 }
 
 // The G-buffer's planes as raw pointers: stores through them cannot alias the
@@ -553,7 +547,7 @@ struct PixelResolver {
 bool resolveKernelAvailable() { return isaAvailable(Isa::Avx512); }
 
 void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRect& rect,
-                 GBuffer& gb, bool simd) {
+                 GBuffer& gb, bool simd, bool planes_zero) {
   const bool gouraud = !gb.gouraud.x.empty();
   const bool perspective = camera.camera.projection == ProjectionType::Perspective;
   const PlanePointers planes(gb);
@@ -564,7 +558,12 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   for (int i = 0; i < kPlaneCount; ++i) destination[i] = planes.plane(i);
   const uint32_t* const visibility = gb.visibility.data();
   TilePrimitives& primitives = TilePrimitives::forThisThread();
-  primitives.prepare(g, camera, perspective, gouraud, visibility, size_t(gb.width), rect);
+  // The kernel addresses entries by 32-bit byte offsets: at most one entry per pixel.
+  const bool kernel = simd && perspective && resolveKernelAvailable() &&
+                      size_t(rect.x1 - rect.x0) * size_t(rect.y1 - rect.y0) <
+                          size_t(INT32_MAX) / sizeof(PrimitiveResolve);
+  primitives.prepare(g, camera, perspective, gouraud, visibility, size_t(gb.width), rect,
+                     simd && resolveKernelAvailable());
   const DVec3 eye(camera.eye), f(camera.forward), r(camera.right), u(camera.up);
   const ImagePlane image_plane(camera);
   const PixelResolver pixel{g, camera, primitives, image_plane, r, perspective, gouraud, out};
@@ -573,16 +572,8 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   thread_local std::vector<double> column_a;
   column_a.resize(size_t(rect.x1 - rect.x0));
   for (int x = rect.x0; x < rect.x1; ++x) column_a[size_t(x - rect.x0)] = image_plane.a(camera, x);
-  // The kernel addresses entries by 32-bit byte offsets: at most one entry per pixel.
-  const bool kernel = simd && perspective && resolveKernelAvailable() &&
-                      size_t(rect.x1 - rect.x0) * size_t(rect.y1 - rect.y0) <
-                          size_t(INT32_MAX) / sizeof(PrimitiveResolve);
   ResolveSegmentInput segment;
-  alignas(32) int32_t offset[kSegment];
   segment.entries = primitives.entries();
-  segment.offset = offset;
-  segment.width = camera.width;
-  segment.half_width = camera.half_width;
   segment.gouraud = gouraud;
   segment.da = image_plane.da;
   for (int k = 0; k < 3; ++k) {
@@ -600,20 +591,16 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
       const int x1 = std::min(rect.x1, x0 + kSegment);
       const int32_t* const entry = primitives.index(x0, y);
       const double* const a = column_a.data() + (x0 - rect.x0);
+      uint64_t covered = 0;  // bit i: pixel x0 + i shows a primitive (for planes_zero only)
+      if (planes_zero)
+        for (int i = 0; i < x1 - x0; ++i) covered |= uint64_t(entry[i] >= 0) << i;
       if (kernel) {
-        // The kernel leaves the textured or vertex-coloured primitives and
-        // the face-normal fallbacks to the scalar path.
+        // The kernel leaves the textured or vertex-coloured primitives beyond
+        // its sampler and the face-normal fallbacks to the scalar path.
         uint64_t redo = 0;
-        for (int i = 0; i < x1 - x0; ++i) {
-          offset[i] = entry[i] < 0 ? -1 : entry[i] * int32_t(sizeof(PrimitiveResolve));
-          if (entry[i] >= 0) {
-            const PrimitiveResolve& e = primitives.entry(entry[i]);
-            if (e.shaded && !e.simd_textured) redo |= uint64_t(1) << i;
-          }
-        }
-        for (int i = x1 - x0; i < kSegment; ++i) offset[i] = -1;
+        segment.entry = entry;
+        segment.a = a;
         segment.count = x1 - x0;
-        segment.x0 = x0;
         for (int k = 0; k < 3; ++k) segment.row_dir[k] = row_dir[k];
         // uvFootprint's neighbour one row down: ImagePlane's f + (b + db) u.
         const DVec3 row_dir_down = image_plane.f + (b + image_plane.db) * image_plane.u;
@@ -634,7 +621,12 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
           }
         }
       }
-      streamRows(destination, gb.index(x0, y), &stage.v[0][0], kSegment, plane_count, x1 - x0);
+      if (planes_zero) {
+        streamCoveredLines(destination, gb.index(x0, y), &stage.v[0][0], kSegment, plane_count,
+                           x1 - x0, covered);
+      } else {
+        streamRows(destination, gb.index(x0, y), &stage.v[0][0], kSegment, plane_count, x1 - x0);
+      }
     }
   }
 #if defined(__SSE2__)

@@ -39,8 +39,12 @@ bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, c
 // about 1e-12 relative for any triangle that is not edge-on to the ray.
 // With simd (and an AVX-512 build and CPU), the common pixels go through
 // the SIMD kernel (gbuffer/resolve_kernel.h), which writes the same bits.
+// With planes_zero, the planes whose empty value is zero (all but depth,
+// visibility and view_depth) hold zero bits at rect's pixels already (fresh
+// memory, GBuffer::reshape): their zeros are then not written where a whole
+// 64-byte line of a plane shows no primitive.
 void resolveTile(const FrameGeometry& geometry, const FrameCamera& camera, const TileRect& rect,
-                 GBuffer& gbuffer, bool simd = true);
+                 GBuffer& gbuffer, bool simd = true, bool planes_zero = false);
 // Whether resolveTile's SIMD kernel is in this build and runs on this CPU.
 bool resolveKernelAvailable();
 

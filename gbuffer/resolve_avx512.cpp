@@ -627,6 +627,33 @@ TexturedLanes shadeTextured(const ResolveSegmentInput& in, const GroupEntries& g
 
 }  // namespace
 
+void indexRowAvx512(const uint32_t* row, int w, PrimitiveTable& table, int32_t* out) {
+  // The previous 16 pixels (before the row: none shown), and the entry of the last.
+  __m512i carry = _mm512_set1_epi32(int32_t(kNoPrimitive));
+  int32_t last_entry = -1;
+  alignas(64) uint32_t vis[16];
+  for (int x = 0; x < w; x += 16) {
+    const int n = std::min(16, w - x);
+    const __mmask16 valid = n == 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1);
+    const __m512i v = _mm512_maskz_loadu_epi32(valid, row + x);
+    // Each pixel's left neighbour: [carry[15], v[0], ..., v[14]].
+    const __m512i left = _mm512_alignr_epi32(v, carry, 15);
+    __mmask16 change = _mm512_mask_cmpneq_epi32_mask(valid, v, left);
+    __m512i entries = _mm512_set1_epi32(last_entry);
+    if (change != 0) {
+      _mm512_store_si512(vis, v);
+      do {  // each run from its first pixel on
+        const int i = __builtin_ctz(change);
+        last_entry = isCovered(vis[i]) ? table.entryOf(vis[i]) : -1;
+        entries = _mm512_mask_mov_epi32(entries, __mmask16(0xFFFFu << i), _mm512_set1_epi32(last_entry));
+        change &= __mmask16(change - 1);
+      } while (change != 0);
+    }
+    _mm512_mask_storeu_epi32(out + x, valid, entries);
+    carry = v;
+  }
+}
+
 uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
   using PR = PrimitiveResolve;
   const __m512d one = _mm512_set1_pd(1.0), zero_d = _mm512_setzero_pd();
@@ -636,7 +663,6 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
   const __m256 inf_f = _mm256_set1_ps(std::numeric_limits<float>::infinity());
   const __m256 sign_f = _mm256_set1_ps(-0.0f);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m512d width = _mm512_set1_pd(double(in.width)), half_width = _mm512_set1_pd(in.half_width);
   const __m512d rdx = _mm512_set1_pd(in.row_dir[0]), rdy = _mm512_set1_pd(in.row_dir[1]),
                 rdz = _mm512_set1_pd(in.row_dir[2]);
   const __m512d rx = _mm512_set1_pd(in.right[0]), ry = _mm512_set1_pd(in.right[1]),
@@ -650,11 +676,17 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
   uint64_t redo = 0;
   TapSharing sharing;
 
+  const __m256i entry_bytes = _mm256_set1_epi32(int32_t(sizeof(PR)));
   for (int i = 0; i < in.count; i += 8) {
-    const __m256i offset = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(in.offset + i));
+    // Masked loads: the lanes past the segment's end read nothing.
+    const __mmask8 lanes = __mmask8(in.count - i >= 8 ? 0xFF : (1u << (in.count - i)) - 1);
+    const __m256i entry =
+        _mm512_castsi512_si256(_mm512_maskz_loadu_epi32(__mmask16(lanes), in.entry + i));
     const __m256i in_range = _mm256_cmpgt_epi32(_mm256_set1_epi32(in.count - i), lane);
     const __m256i covered_i =
-        _mm256_and_si256(in_range, _mm256_cmpgt_epi32(offset, _mm256_set1_epi32(-1)));
+        _mm256_and_si256(in_range, _mm256_cmpgt_epi32(entry, _mm256_set1_epi32(-1)));
+    // The entries' byte offsets (covered lanes; the others compare with none).
+    const __m256i offset = _mm256_mullo_epi32(entry, entry_bytes);
     const __m256 covered_f = _mm256_castsi256_ps(covered_i);
     const __mmask8 covered = __mmask8(_mm256_movemask_ps(covered_f));
     float* const out = stage + i;
@@ -667,7 +699,7 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     GroupEntries g;
     __mmask8 left = covered;
     while (left != 0 && g.count < kMaxEntries) {
-      const int32_t at = in.offset[i + __builtin_ctz(left)];
+      const int32_t at = in.entry[i + __builtin_ctz(left)] * int32_t(sizeof(PR));
       const __m256 same =
           _mm256_castsi256_ps(_mm256_and_si256(covered_i, _mm256_cmpeq_epi32(offset, _mm256_set1_epi32(at))));
       g.entry[g.count] = base + at;
@@ -683,13 +715,7 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
       continue;
     }
 
-    // ndc_x = 2.0 * (x + 0.5) / width - 1.0; a = ndc_x * half_width
-    const __m512d x = _mm512_cvtepi32_pd(_mm256_add_epi32(_mm256_set1_epi32(in.x0 + i), lane));
-    const __m512d ndc_x = _mm512_sub_pd(
-        _mm512_div_pd(_mm512_mul_pd(_mm512_set1_pd(2.0), _mm512_add_pd(x, _mm512_set1_pd(0.5))),
-                      width),
-        one);
-    const __m512d a = _mm512_mul_pd(ndc_x, half_width);
+    const __m512d a = _mm512_maskz_loadu_pd(lanes, in.a + i);
     // d = row_dir + a * r
     const __m512d dx = _mm512_add_pd(rdx, _mm512_mul_pd(a, rx));
     const __m512d dy = _mm512_add_pd(rdy, _mm512_mul_pd(a, ry));
@@ -722,9 +748,11 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     w0 = _mm512_mask_mov_pd(w0, inside, b0);
     w1 = _mm512_mask_mov_pd(w1, inside, b1);
     w2 = _mm512_mask_mov_pd(w2, inside, b2);
-    w0 = _mm512_mask_div_pd(w0, renormalized, c0, sum);
-    w1 = _mm512_mask_div_pd(w1, renormalized, c1, sum);
-    w2 = _mm512_mask_div_pd(w2, renormalized, c2, sum);
+    if (renormalized != 0) {  // rare: three divisions saved in most groups
+      w0 = _mm512_mask_div_pd(w0, renormalized, c0, sum);
+      w1 = _mm512_mask_div_pd(w1, renormalized, c1, sum);
+      w2 = _mm512_mask_div_pd(w2, renormalized, c2, sum);
+    }
 
     // pos = Vec3(bary.x * p0 + bary.y * p1 + bary.z * p2)
     __m256 pos[3];
@@ -759,7 +787,10 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     const PR* textured_entry = nullptr;
     for (int j = 0; j < g.count; ++j) {
       const PR& e = *reinterpret_cast<const PR*>(g.entry[j]);
-      if (!e.simd_textured) continue;
+      if (!e.simd_textured) {
+        if (e.shaded) redo |= uint64_t(g.lanes[j]) << i;  // vertex colours, or beyond the sampler
+        continue;
+      }
       if (!textured_entry) textured_entry = &e;
       if (e.textures == textured_entry->textures) {
         textured |= g.lanes[j];
@@ -793,9 +824,17 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
       _mm256_storeu_ps(out + (1 + k) * kResolveSegment, _mm256_and_ps(pos[k], covered_f));
       _mm256_storeu_ps(out + (4 + k) * kResolveSegment, _mm256_and_ps(n[k], covered_f));
     }
-    // ka, kd, ks, ke, shininess: the material's (PrimitiveResolve::coefficients).
+    // ka, kd, ks, ke, shininess: the material's (PrimitiveResolve::coefficients),
+    // one broadcast where every entry of the group has the same material.
+    bool one_material = true;
+    for (int j = 1; j < g.count; ++j) {
+      one_material = one_material && *reinterpret_cast<const Material* const*>(g.entry[j] + offsetof(PR, material)) ==
+                                         *reinterpret_cast<const Material* const*>(g.entry[0] + offsetof(PR, material));
+    }
+    const float* const first_coefficients = reinterpret_cast<const float*>(g.entry[0] + offsetof(PR, coefficients));
     for (int k = 0; k < 13; ++k) {
-      __m256 c = g.f(offsetof(PR, coefficients) + size_t(k) * kFloat);
+      __m256 c = one_material ? _mm256_set1_ps(first_coefficients[k])
+                              : g.f(offsetof(PR, coefficients) + size_t(k) * kFloat);
       if (textured != 0) {
         const __m256 mapped = k < 3 ? surface.ka[k] : k < 6 ? surface.kd[k - 3] : k < 9 ? surface.ks[k - 6]
                               : k < 12 ? surface.ke[k - 9] : surface.shininess;

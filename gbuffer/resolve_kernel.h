@@ -19,17 +19,19 @@
 
 #include <cstdint>
 
+#include "gbuffer/primitive_table.h"
 #include "gbuffer/resolve.h"
 
 namespace tessera::raster {
 
 struct ResolveSegmentInput {
   const PrimitiveResolve* entries;  // the tile's prepared primitives
-  const int32_t* offset;      // per pixel: byte offset of its entry; < 0 where uncovered
+  // Per pixel: the index of its entry in entries, < 0 where uncovered; the
+  // kernel turns it into a byte offset (so entries * sizeof(PrimitiveResolve)
+  // must fit in int32).
+  const int32_t* entry;
+  const double* a;            // per pixel: its image-plane x (resolve.cpp's ImagePlane::a)
   int count = 0;              // pixels in the segment, at most kResolveSegment
-  int x0 = 0;                 // the first pixel's column
-  int width = 0;              // image width
-  double half_width = 0.0;    // FrameCamera::half_width
   double row_dir[3];          // the ray direction through (x, y) is row_dir + a right
   double right[3];
   double row_dir_down[3];     // the ray direction through (x, y + 1) is row_dir_down + a right
@@ -46,8 +48,14 @@ inline constexpr int kResolveKernelPlanes = 20;
 // Writes planes [0, kResolveKernelPlanes) of stage (kResolveSegment floats
 // each, contiguous) for in.count pixels, the empty values where uncovered;
 // with in.gouraud also the Gouraud colour planes that follow them.
-// Returns the pixels (bit i: pixel i) the caller must resolve itself.
+// Returns the pixels (bit i: pixel i) the caller must resolve itself: those
+// of shaded primitives that are not simd_textured among them.
 uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage);
+
+// primitive_table.h's indexRow with AVX-512: 16 pixels compared with their
+// left neighbours at once, the table asked once per run, the numbers
+// stored 16 at a time. The same numbers, entered in the same order.
+void indexRowAvx512(const uint32_t* row, int w, PrimitiveTable& table, int32_t* out);
 
 // The kernel's texture sampler on its own (for the tests): sampleSlot at
 // `lanes` (at most 8) points, uv and derivatives per lane, into rgba[c * 8 +

@@ -37,6 +37,11 @@ struct Plane3 {
     y.resizeUninitialized(n);
     z.resizeUninitialized(n);
   }
+  // Plane::resizeUntouched for the three: whether all three are now zero.
+  bool resizeUntouched(size_t n) {
+    const bool zx = x.resizeUntouched(n), zy = y.resizeUntouched(n), zz = z.resizeUntouched(n);
+    return zx && zy && zz;
+  }
   Vec3 get(size_t i) const { return Vec3(x[i], y[i], z[i]); }
   void set(size_t i, const Vec3& v) { x[i] = v.x; y[i] = v.y; z[i] = v.z; }
 };
@@ -72,10 +77,15 @@ struct GBuffer {
 
   // Sizes every plane and clears it to the empty value.
   void allocate(int w, int h, bool with_gouraud);
-  // Sizes every plane as allocate does, but leaves the values unset (fresh
-  // memory first touched, reused memory as it was): for the G-buffer pass,
-  // which writes every plane at every pixel, tile by tile in parallel.
-  void reshape(int w, int h, bool with_gouraud);
+  // Sizes every plane as allocate does, but leaves the values unset (reused
+  // memory as it was, fresh memory not even touched: the G-buffer pass,
+  // which writes every plane at every pixel tile by tile in parallel, faults
+  // it in where it writes). Returns true when the shape is new and every
+  // plane whose empty value is zero (all but depth, visibility and
+  // view_depth) is fresh memory, all zero bits: the pass then need not write
+  // those zeros at empty pixels, and pages of them holding only empty
+  // pixels are never faulted in (they read as zeros).
+  bool reshape(int w, int h, bool with_gouraud);
 };
 
 }  // namespace tessera
