@@ -1,4 +1,4 @@
-// Two frames equal bit for bit: every G-buffer plane, the light counts and
+// Two frames (or two G-buffers) equal bit for bit: every G-buffer plane, the light counts and
 // every variant's image (the renderer and large-buffer tests compare fresh,
 // reused and differently allocated renders this way).
 #pragma once
@@ -23,9 +23,8 @@ inline bool samePlane3(const Plane3& a, const Plane3& b) {
   return samePlane(a.x, b.x) && samePlane(a.y, b.y) && samePlane(a.z, b.z);
 }
 
-inline void expectSameFrame(const Frame& got, const Frame& want, const std::string& what) {
-  const GBuffer& g = got.gbuffer;
-  const GBuffer& w = want.gbuffer;
+// Every plane of two G-buffers, bit for bit, naming the plane that differs.
+inline void expectSameGBuffer(const GBuffer& g, const GBuffer& w, const std::string& what) {
   ASSERT_EQ(g.width, w.width) << what;
   ASSERT_EQ(g.height, w.height) << what;
   EXPECT_TRUE(samePlane(g.depth, w.depth)) << what << ": depth";
@@ -39,6 +38,10 @@ inline void expectSameFrame(const Frame& got, const Frame& want, const std::stri
   EXPECT_TRUE(samePlane3(g.ke, w.ke)) << what << ": ke";
   EXPECT_TRUE(samePlane3(g.gouraud, w.gouraud)) << what << ": gouraud";
   EXPECT_TRUE(samePlane(g.shininess, w.shininess)) << what << ": shininess";
+}
+
+inline void expectSameFrame(const Frame& got, const Frame& want, const std::string& what) {
+  expectSameGBuffer(got.gbuffer, want.gbuffer, what);
   EXPECT_TRUE(samePlane(got.light_count, want.light_count)) << what << ": light count";
   ASSERT_EQ(got.images.size(), want.images.size()) << what;
   for (size_t i = 0; i < got.images.size(); ++i) {

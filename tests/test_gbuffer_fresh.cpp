@@ -85,21 +85,6 @@ void expectEmptyValuesWhereEmpty(GBuffer& g, const std::string& what) {
   EXPECT_EQ(wrong, 0u) << what << ": empty pixels without the empty values";
 }
 
-void expectSamePlanes(const GBuffer& got, const GBuffer& want, const std::string& what) {
-  ASSERT_EQ(got.width, want.width) << what;
-  ASSERT_EQ(got.height, want.height) << what;
-  EXPECT_TRUE(samePlane(got.depth, want.depth)) << what << ": depth";
-  EXPECT_TRUE(samePlane(got.visibility, want.visibility)) << what << ": visibility";
-  EXPECT_TRUE(samePlane(got.view_depth, want.view_depth)) << what << ": view depth";
-  EXPECT_TRUE(samePlane3(got.position, want.position)) << what << ": position";
-  EXPECT_TRUE(samePlane3(got.normal, want.normal)) << what << ": normal";
-  EXPECT_TRUE(samePlane3(got.ka, want.ka)) << what << ": ka";
-  EXPECT_TRUE(samePlane3(got.kd, want.kd)) << what << ": kd";
-  EXPECT_TRUE(samePlane3(got.ks, want.ks)) << what << ": ks";
-  EXPECT_TRUE(samePlane3(got.ke, want.ke)) << what << ": ke";
-  EXPECT_TRUE(samePlane(got.shininess, want.shininess)) << what << ": shininess";
-  EXPECT_TRUE(samePlane3(got.gouraud, want.gouraud)) << what << ": gouraud";
-}
 
 // A few hundred random triangles: covered pixels, empty pixels between
 // them, and whole empty 16-pixel lines (the ones a fresh buffer skips).
@@ -182,19 +167,19 @@ TEST(GBufferFresh, FreshReusedAndScribbledBuffersGetTheSamePlanes) {
         GBuffer again;  // the same buffer, rendered twice (reused memory, the last frame in it)
         renderGBuffer(f.geometry, f.camera, s, again);
         renderGBuffer(f.geometry, f.camera, s, again);
-        expectSamePlanes(again, fresh, what + ", reused");
+        expectSameGBuffer(again, fresh, what + ", reused");
 
         GBuffer scribbled;  // allocated, then overwritten by a caller
         scribbled.allocate(kW, kH, gouraud);
         scribble(scribbled, 2u);
         renderGBuffer(f.geometry, f.camera, s, scribbled);
-        expectSamePlanes(scribbled, fresh, what + ", scribbled");
+        expectSameGBuffer(scribbled, fresh, what + ", scribbled");
 
         GBuffer other_shape;  // the same pixel count transposed: the memory is kept
         other_shape.allocate(kH, kW, gouraud);
         scribble(other_shape, 3u);
         renderGBuffer(f.geometry, f.camera, s, other_shape);
-        expectSamePlanes(other_shape, fresh, what + ", other shape");
+        expectSameGBuffer(other_shape, fresh, what + ", other shape");
         expectEmptyValuesWhereEmpty(other_shape, what + ", other shape");
       }
     }
@@ -211,7 +196,7 @@ TEST(GBufferFresh, RegionRenderOnFreshOrScribbledMemoryIsTheSame) {
   scribbled.allocate(kW, kH, false);
   scribble(scribbled, 4u);
   renderGBuffer(f.geometry, f.camera, s, scribbled);
-  expectSamePlanes(scribbled, fresh, "region");
+  expectSameGBuffer(scribbled, fresh, "region");
   expectEmptyValuesWhereEmpty(fresh, "region, fresh");
 }
 
