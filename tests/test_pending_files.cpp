@@ -208,8 +208,16 @@ TEST_F(PendingFilesCli, EveryFileOfAFrameIsWrittenAndNoTemporaryIsLeft) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_FALSE(anyTemporary());
   const std::vector<std::string> names = files();
-  EXPECT_GE(names.size(), 5u);  // two EXRs, two PNGs, the heat map
+  const std::vector<std::string> expected = {"f.flat.exr", "f.flat.png", "f.phong.exr",
+                                             "f.phong.png", "heat.png"};
+  EXPECT_EQ(names, expected);
   for (const std::string& n : names) EXPECT_GT(fs::file_size(dir_ / n), 0u) << n;
+  // Each variant's EXR holds its own image, read back whole.
+  for (const char* n : {"f.flat.exr", "f.phong.exr"}) {
+    Expected<ExrImage> back = readExr(dir_ / n);
+    ASSERT_TRUE(back) << back.error().message;
+    EXPECT_EQ(back->data_window.x1 - back->data_window.x0, 64) << n;
+  }
 }
 
 }  // namespace
