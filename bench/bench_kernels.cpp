@@ -152,7 +152,7 @@ void BM_LightingKernelDense(benchmark::State& state) {
           in->px[n] = pos.x, in->py[n] = pos.y, in->pz[n] = pos.z;
           in->nx[n] = gb.normal.x[p], in->ny[n] = gb.normal.y[p], in->nz[n] = gb.normal.z[p];
           in->vx[n] = v.x, in->vy[n] = v.y, in->vz[n] = v.z;
-          in->alpha[n] = gb.shininess[p];
+          in->alpha[n] = gb.coefficients(p).shininess;
           ++n;
         }
       }

@@ -1,6 +1,7 @@
 // One streaming read of exactly the G-buffer planes the lighting pass reads
 // (tile bounds: view depth and visibility; shading: visibility, position,
-// normal, ka, kd, ks, ke, shininess; 84 bytes a pixel), the memory bound its
+// normal and material, 36 bytes a pixel, or with per-pixel coefficients
+// ka, kd, ks, ke and shininess instead of material, 84), the memory bound its
 // fixed cost is measured against (issue 13, item 5). Chunks of pixels in
 // parallel on the caller's oneTBB arena, each plane's part of a chunk summed
 // in order: at most 21 sequential streams at once, which the hardware
@@ -19,11 +20,18 @@ namespace tessera::bench {
 
 inline std::vector<const uint32_t*> planesLightingReads(const GBuffer& gb) {
   std::vector<const uint32_t*> planes = {gb.visibility.data(),
-                                         reinterpret_cast<const uint32_t*>(gb.view_depth.data()),
-                                         reinterpret_cast<const uint32_t*>(gb.shininess.data())};
-  for (const Plane3* p : {&gb.position, &gb.normal, &gb.ka, &gb.kd, &gb.ks, &gb.ke}) {
-    for (const Plane<float>* c : {&p->x, &p->y, &p->z})
+                                         reinterpret_cast<const uint32_t*>(gb.view_depth.data())};
+  const auto add3 = [&](const Plane3& p) {
+    for (const Plane<float>* c : {&p.x, &p.y, &p.z})
       planes.push_back(reinterpret_cast<const uint32_t*>(c->data()));
+  };
+  add3(gb.position);
+  add3(gb.normal);
+  if (gb.hasPerPixelCoefficients()) {
+    planes.push_back(reinterpret_cast<const uint32_t*>(gb.shininess.data()));
+    for (const Plane3* p : {&gb.ka, &gb.kd, &gb.ks, &gb.ke}) add3(*p);
+  } else {
+    planes.push_back(gb.material.data());
   }
   return planes;
 }

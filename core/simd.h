@@ -77,6 +77,11 @@ struct Scalar {
   static I loadMaskedI(const uint32_t* p, uint32_t bits) { return bits ? int32_t(*p) : 0; }
   static I loadI(const uint32_t* p) { return int32_t(*p); }
   static void storeI(uint32_t* p, I v) { *p = uint32_t(v); }
+  // base[index] in the lanes whose bit is set (nothing read elsewhere), 0 in the others.
+  static F gatherMasked(const float* base, I index, uint32_t bits) {
+    return bits ? base[index] : 0.0f;
+  }
+  static F maskZero(uint32_t bits, F v) { return bits ? v : 0.0f; }  // v where set, else 0
   static M eqI(I a, I b) { return a == b; }
   static I selectI(M m, I t, I f) { return m ? t : f; }
   static I sllv(I a, I count) { return int32_t(uint32_t(a) << count); }  // count in [0, 31]
@@ -154,6 +159,11 @@ struct Avx2 {
     return _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
   }
   static void storeI(uint32_t* p, I v) { _mm256_store_si256(reinterpret_cast<__m256i*>(p), v); }
+  static F gatherMasked(const float* base, I index, uint32_t bits) {
+    return _mm256_mask_i32gather_ps(_mm256_setzero_ps(), base, index,
+                                    _mm256_castsi256_ps(laneMask(bits)), 4);
+  }
+  static F maskZero(uint32_t bits, F v) { return _mm256_and_ps(v, _mm256_castsi256_ps(laneMask(bits))); }
   static M eqI(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpeq_epi32(a, b)); }
   static I selectI(M m, I t, I f) { return _mm256_blendv_epi8(f, t, _mm256_castps_si256(m)); }
   static I sllv(I a, I count) { return _mm256_sllv_epi32(a, count); }
@@ -235,6 +245,10 @@ struct Avx512 {
   }
   static I loadI(const uint32_t* p) { return _mm512_load_si512(p); }
   static void storeI(uint32_t* p, I v) { _mm512_store_si512(p, v); }
+  static F gatherMasked(const float* base, I index, uint32_t bits) {
+    return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), __mmask16(bits), index, base, 4);
+  }
+  static F maskZero(uint32_t bits, F v) { return _mm512_maskz_mov_ps(__mmask16(bits), v); }
   static M eqI(I a, I b) { return _mm512_cmpeq_epi32_mask(a, b); }
   static I selectI(M m, I t, I f) { return _mm512_mask_blend_epi32(m, f, t); }
   static I sllv(I a, I count) { return _mm512_sllv_epi32(a, count); }

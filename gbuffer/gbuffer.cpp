@@ -1,8 +1,52 @@
 #include <tessera/gbuffer.h>
 
 namespace tessera {
+namespace {
 
-void GBuffer::allocate(int w, int h, bool with_gouraud) {
+// The per-pixel coefficient planes, all five.
+void freeCoefficientPlanes(GBuffer& g) {
+  g.ka = Plane3{};
+  g.kd = Plane3{};
+  g.ks = Plane3{};
+  g.ke = Plane3{};
+  g.shininess.clear();
+}
+
+// Plane k of the three at offset `first` floats into SurfaceCoefficients,
+// per pixel: the per-pixel plane's copy, or the table expanded by material.
+template <class Pick>
+Plane<float> expanded(const GBuffer& g, const Plane<float>* per_pixel, Pick pick) {
+  if (g.hasPerPixelCoefficients()) return *per_pixel;
+  Plane<float> out;
+  out.resizeUninitialized(g.pixelCount());
+  float* const dst = out.data();
+  const uint32_t* const material = g.material.data();
+  const size_t n = g.pixelCount(), count = g.material_coefficients.size();
+  for (size_t i = 0; i < n; ++i)
+    dst[i] = material[i] < count ? pick(g.material_coefficients[material[i]]) : 0.0f;
+  return out;
+}
+
+template <Vec3 SurfaceCoefficients::*kField>
+Plane3 expanded3(const GBuffer& g, const Plane3& per_pixel) {
+  Plane3 out;
+  out.x = expanded(g, &per_pixel.x, [](const SurfaceCoefficients& c) { return (c.*kField).x; });
+  out.y = expanded(g, &per_pixel.y, [](const SurfaceCoefficients& c) { return (c.*kField).y; });
+  out.z = expanded(g, &per_pixel.z, [](const SurfaceCoefficients& c) { return (c.*kField).z; });
+  return out;
+}
+
+}  // namespace
+
+Plane3 GBuffer::ambientPlane() const { return expanded3<&SurfaceCoefficients::ka>(*this, ka); }
+Plane3 GBuffer::diffusePlane() const { return expanded3<&SurfaceCoefficients::kd>(*this, kd); }
+Plane3 GBuffer::specularPlane() const { return expanded3<&SurfaceCoefficients::ks>(*this, ks); }
+Plane3 GBuffer::emissionPlane() const { return expanded3<&SurfaceCoefficients::ke>(*this, ke); }
+Plane<float> GBuffer::shininessPlane() const {
+  return expanded(*this, &shininess, [](const SurfaceCoefficients& c) { return c.shininess; });
+}
+
+void GBuffer::allocate(int w, int h, bool with_gouraud, bool per_pixel_coefficients) {
   width = w;
   height = h;
   const size_t n = pixelCount();
@@ -11,11 +55,16 @@ void GBuffer::allocate(int w, int h, bool with_gouraud) {
   view_depth.assign(n, kInfinity);
   position.resize(n, 0.0f);
   normal.resize(n, 0.0f);
-  ka.resize(n, 0.0f);
-  kd.resize(n, 0.0f);
-  ks.resize(n, 0.0f);
-  ke.resize(n, 0.0f);
-  shininess.assign(n, 0.0f);
+  material.assign(n, kNoMaterial);
+  if (per_pixel_coefficients) {
+    ka.resize(n, 0.0f);
+    kd.resize(n, 0.0f);
+    ks.resize(n, 0.0f);
+    ke.resize(n, 0.0f);
+    shininess.assign(n, 0.0f);
+  } else {
+    freeCoefficientPlanes(*this);
+  }
   if (with_gouraud) {
     gouraud.resize(n, 0.0f);
   } else {
@@ -23,14 +72,15 @@ void GBuffer::allocate(int w, int h, bool with_gouraud) {
   }
 }
 
-bool GBuffer::reshape(int w, int h, bool with_gouraud) {
+bool GBuffer::reshape(int w, int h, bool with_gouraud, bool per_pixel_coefficients) {
   const size_t n = size_t(w) * size_t(h);
-  const bool same = w == width && h == height && depth.size() == n && shininess.size() == n &&
+  const bool same = w == width && h == height && depth.size() == n && material.size() == n &&
+                    (per_pixel_coefficients ? shininess.size() == n : shininess.empty()) &&
                     (with_gouraud ? gouraud.x.size() == n : gouraud.x.empty());
   if (same) return false;
   // A new shape: the planes are neither filled nor first touched. The pass
-  // writes every plane at every pixel, so clearing 182 MB first was a second
-  // full write of it; and touching it all ahead (in parallel) faulted in the
+  // writes every plane at every pixel, so clearing them first was a second
+  // full write; and touching them all ahead (in parallel) faulted in the
   // pages of planes that, on fresh memory, hold nothing but empty pixels
   // there (the rows above a horizon) and need not be written at all.
   width = w;
@@ -38,8 +88,15 @@ bool GBuffer::reshape(int w, int h, bool with_gouraud) {
   depth.resizeUntouched(n);
   visibility.resizeUntouched(n);
   view_depth.resizeUntouched(n);
-  bool zeroed = shininess.resizeUntouched(n);
-  for (Plane3* p : {&position, &normal, &ka, &kd, &ks, &ke}) zeroed = p->resizeUntouched(n) && zeroed;
+  material.resizeUntouched(n);
+  bool zeroed = true;
+  for (Plane3* p : {&position, &normal}) zeroed = p->resizeUntouched(n) && zeroed;
+  if (per_pixel_coefficients) {
+    zeroed = shininess.resizeUntouched(n) && zeroed;
+    for (Plane3* p : {&ka, &kd, &ks, &ke}) zeroed = p->resizeUntouched(n) && zeroed;
+  } else {
+    freeCoefficientPlanes(*this);
+  }
   if (with_gouraud) {
     zeroed = gouraud.resizeUntouched(n) && zeroed;
   } else {

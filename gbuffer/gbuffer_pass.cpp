@@ -9,6 +9,7 @@
 #include "gbuffer/pass_clock.h"
 #include "gbuffer/raster_tile.h"
 #include "gbuffer/resolve.h"
+#include "gbuffer/surface_coefficients.h"
 
 namespace tessera {
 
@@ -16,6 +17,13 @@ double GBufferPassStats::singleThreadFraction(int threads) const {
   if (threads < 2 || total_ms <= 0.0) return 1.0;
   const double one = (double(threads) * total_ms - busy_ms) / double(threads - 1);
   return std::clamp(one / total_ms, 0.0, 1.0);
+}
+
+bool coefficientsVaryPerPixel(const FrameGeometry& geometry) {
+  if (!geometry.color.empty()) return true;
+  for (const MaterialTextures& t : geometry.material_textures)
+    if (t.textured) return true;
+  return false;
 }
 
 GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera& camera,
@@ -32,7 +40,12 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
   // Neither a fresh buffer nor a reused one is filled: each tile task clears
   // and writes its own pixels (faulting fresh pages in as it goes), and on
   // fresh memory leaves the zeros of empty pixels as they are.
-  const bool planes_zero = gbuffer.reshape(camera.width, camera.height, settings.gouraud);
+  const bool per_pixel = settings.per_pixel_coefficients || coefficientsVaryPerPixel(geometry);
+  const bool planes_zero =
+      gbuffer.reshape(camera.width, camera.height, settings.gouraud, per_pixel);
+  gbuffer.material_coefficients.resize(geometry.materials.size());
+  for (size_t m = 0; m < geometry.materials.size(); ++m)
+    gbuffer.material_coefficients[m] = materialCoefficients(geometry.materials[m]);
   stats.allocate_ms = start.ms();
 
   Stopwatch t0;

@@ -25,11 +25,20 @@ struct RasterSettings {
   // G-buffer unspecified; the caller reports the cancellation.
   const std::atomic<bool>* cancel = nullptr;
   bool gouraud = false;  // resolve the vertex-lit colours (FrameGeometry::vertex_colour_*)
+  // Fill the G-buffer's per-pixel coefficient planes even where every
+  // material's pixels share its coefficients (no textures, no vertex
+  // colours) and the material table would do. They are filled anyway where
+  // coefficients vary per pixel (coefficientsVaryPerPixel).
+  bool per_pixel_coefficients = false;
   // The tile walk: the widest SIMD kernel by default; every choice writes the
   // same bits. Avx512 also resolves with the SIMD resolve kernel (the others
   // with the scalar resolve), again bit for bit.
   raster::RasterIsa isa = raster::bestRasterIsa();
 };
+
+// Whether some pixel of the frame may have coefficients other than its
+// material's: a textured material (any texture) or vertex colours.
+bool coefficientsVaryPerPixel(const FrameGeometry& geometry);
 
 struct GBufferPassStats {
   raster::BinStats bins;

@@ -108,6 +108,7 @@ void prepareEntry(const FrameGeometry& g, const FrameCamera& camera, bool perspe
   r.n2 = g.world_normal[idx[2]];
   const uint32_t mat = g.material[prim];
   r.material = &g.materials[mat];
+  r.material_index = mat;
   r.textures = &g.material_textures[mat];
   const Material& m = *r.material;
   const Vec3* const coefficient_sets[4] = {&m.ambient, &m.diffuse, &m.specular, &m.emission};
@@ -347,11 +348,15 @@ class TilePrimitives {
 
 
 // One row segment of every plane, resolved here in cache, then streamed to
-// the G-buffer with non-temporal stores: the 88 bytes per pixel are written
-// once without first being read for ownership, which halves the memory
-// traffic of the pass's largest stream.
+// the G-buffer with non-temporal stores: the 40 (92) bytes per pixel are
+// written once without first being read for ownership, which halves the
+// memory traffic of the pass's largest stream.
 constexpr int kSegment = kResolveSegment;
-constexpr int kPlaneCount = 23;  // view depth, position, normal, ka, kd, ks, ke, shininess, gouraud
+// view depth, position, normal, ka, kd, ks, ke, shininess, gouraud, material
+constexpr int kPlaneCount = 24;
+constexpr int kCoefficientPlane = 7;  // ka.x; then the 12 others of the 13
+constexpr int kGouraudPlane = 20;
+constexpr int kMaterialPlane = 23;  // the uint32 index's bits
 struct alignas(64) Stage {
   float v[kPlaneCount][kSegment];
 };
@@ -363,12 +368,15 @@ inline int alignedStart(const float* dst, int n, int bytes) {
   return i;
 }
 
+// A plane's element as bits (the material plane holds uint32 values).
+inline void copyElement(float* dst, const float* src) { std::memcpy(dst, src, sizeof(float)); }
+
 void streamRow(float* dst, const float* src, int n) {
 #if defined(__SSE2__)
   int i = alignedStart(dst, n, 16);
-  for (int k = 0; k < i; ++k) dst[k] = src[k];
+  for (int k = 0; k < i; ++k) copyElement(dst + k, src + k);
   for (; i + 4 <= n; i += 4) _mm_stream_ps(dst + i, _mm_loadu_ps(src + i));
-  for (; i < n; ++i) dst[i] = src[i];
+  for (; i < n; ++i) copyElement(dst + i, src + i);
 #else
   std::memcpy(dst, src, size_t(n) * sizeof(float));
 #endif
@@ -381,48 +389,61 @@ void streamRow(float* dst, const float* src, int n) {
 // in instruction counts).
 __attribute__((target("avx512f"))) void streamRowAvx512(float* dst, const float* src, int n) {
   int i = alignedStart(dst, n, 64);
-  for (int k = 0; k < i; ++k) dst[k] = src[k];
+  for (int k = 0; k < i; ++k) copyElement(dst + k, src + k);
   for (; i + 16 <= n; i += 16) _mm512_stream_ps(dst + i, _mm512_loadu_ps(src + i));
-  for (; i < n; ++i) dst[i] = src[i];
+  for (; i < n; ++i) copyElement(dst + i, src + i);
 }
 #endif
 
-// Copies `count` stage planes of n floats to their G-buffer rows.
-void streamRows(float* const* dst, size_t row, const float* stage, size_t stride, int count,
-                int n) {
+// The planes a tile's resolve streams out: G-buffer rows dst[k] from stage
+// rows src[k]; the first `full` of them (those whose empty value is not
+// zero: view depth, material) at every pixel, the others, with planes_zero,
+// only where a line shows a primitive.
+struct StreamedPlanes {
+  float* dst[kPlaneCount];
+  const float* src[kPlaneCount];
+  int count = 0, full = 0;
+  void add(float* d, const float* s) {
+    dst[count] = d;
+    src[count++] = s;
+  }
+};
+
+// Copies planes [first, last) of p, pixels [x, x + n) of the segment, to
+// their G-buffer rows from `row` on.
+void streamRows(const StreamedPlanes& p, int first, int last, size_t row, int x, int n) {
 #if defined(__x86_64__) && defined(__GNUC__)
   static const bool avx512 = cpuHasAvx512f();
   if (avx512) {
-    for (int k = 0; k < count; ++k) streamRowAvx512(dst[k] + row, stage + size_t(k) * stride, n);
+    for (int k = first; k < last; ++k) streamRowAvx512(p.dst[k] + row, p.src[k] + x, n);
     return;
   }
 #endif
-  for (int k = 0; k < count; ++k) streamRow(dst[k] + row, stage + size_t(k) * stride, n);
+  for (int k = first; k < last; ++k) streamRow(p.dst[k] + row, p.src[k] + x, n);
 }
 
-// Copies stage planes [1, count) only over the 64-byte lines of the G-buffer
-// that show a primitive (bit i of covered: pixel i), plane 0 (the view
-// depth, +inf where empty) over all n: for planes whose other lines hold
-// their empty value, zero, already. Every plane has the same alignment (each
-// starts on a cache line), so the lines fall alike in all of them.
-void streamCoveredLines(float* const* dst, size_t row, const float* stage, size_t stride,
-                        int count, int n, uint64_t covered) {
-  streamRows(dst, row, stage, stride, 1, n);
+// Copies the zero-empty planes only over the 64-byte lines of the G-buffer
+// that show a primitive (bit i of covered: pixel i), the full ones over all
+// n: for planes whose other lines hold their empty value, zero, already.
+// Every plane has the same alignment (each starts on a cache line), so the
+// lines fall alike in all of them.
+void streamCoveredLines(const StreamedPlanes& p, size_t row, int n, uint64_t covered) {
+  streamRows(p, 0, p.full, row, 0, n);
+  if (p.full == p.count) return;
   constexpr int kLine = 16;  // floats per 64-byte line
-  const int head = int((reinterpret_cast<uintptr_t>(dst[1] + row) & 63) / sizeof(float));
+  const int head = int((reinterpret_cast<uintptr_t>(p.dst[p.full] + row) & 63) / sizeof(float));
   int run = -1;  // the first pixel of the run of lines to stream, or -1
   for (int s = 0; s < n;) {
     const int e = std::min(n, s == 0 && head != 0 ? kLine - head : s + kLine);
     const bool shows = ((covered >> s) & ((uint64_t(1) << (e - s)) - 1)) != 0;
     if (shows && run < 0) run = s;
     if (!shows && run >= 0) {
-      streamRows(dst + 1, row + size_t(run), stage + stride + size_t(run), stride, count - 1, s - run);
+      streamRows(p, p.full, p.count, row + size_t(run), run, s - run);
       run = -1;
     }
     s = e;
   }
-  if (run >= 0)
-    streamRows(dst + 1, row + size_t(run), stage + stride + size_t(run), stride, count - 1, n - run);
+  if (run >= 0) streamRows(p, p.full, p.count, row + size_t(run), run, n - run);
 }
 
 // The G-buffer's planes as raw pointers: stores through them cannot alias the
@@ -430,9 +451,10 @@ void streamCoveredLines(float* const* dst, size_t row, const float* stage, size_
 // every store (it had to through Plane::operator[]).
 struct PlanePointers {
   float *view_depth, *px, *py, *pz, *nx, *ny, *nz;
-  float *ka[3], *kd[3], *ks[3], *ke[3];
+  float *ka[3], *kd[3], *ks[3], *ke[3];  // null without per-pixel coefficients
   float *shininess;
   float *gouraud[3];  // null without Gouraud
+  float* material;    // the uint32 plane, written as bits
   explicit PlanePointers(GBuffer& gb)
       : view_depth(gb.view_depth.data()), px(gb.position.x.data()), py(gb.position.y.data()),
         pz(gb.position.z.data()), nx(gb.normal.x.data()), ny(gb.normal.y.data()),
@@ -442,16 +464,18 @@ struct PlanePointers {
         ks{gb.ks.x.data(), gb.ks.y.data(), gb.ks.z.data()},
         ke{gb.ke.x.data(), gb.ke.y.data(), gb.ke.z.data()},
         shininess(gb.shininess.data()),
-        gouraud{gb.gouraud.x.data(), gb.gouraud.y.data(), gb.gouraud.z.data()} {}
+        gouraud{gb.gouraud.x.data(), gb.gouraud.y.data(), gb.gouraud.z.data()},
+        material(reinterpret_cast<float*>(gb.material.data())) {}
   explicit PlanePointers(Stage& s)
       : view_depth(s.v[0]), px(s.v[1]), py(s.v[2]), pz(s.v[3]), nx(s.v[4]), ny(s.v[5]),
         nz(s.v[6]), ka{s.v[7], s.v[8], s.v[9]}, kd{s.v[10], s.v[11], s.v[12]},
         ks{s.v[13], s.v[14], s.v[15]}, ke{s.v[16], s.v[17], s.v[18]}, shininess(s.v[19]),
-        gouraud{s.v[20], s.v[21], s.v[22]} {}
+        gouraud{s.v[20], s.v[21], s.v[22]}, material(s.v[kMaterialPlane]) {}
   float* plane(int i) const {  // in Stage order
     float* const all[kPlaneCount] = {view_depth, px, py, pz, nx, ny, nz, ka[0], ka[1], ka[2],
                                      kd[0], kd[1], kd[2], ks[0], ks[1], ks[2], ke[0], ke[1],
-                                     ke[2], shininess, gouraud[0], gouraud[1], gouraud[2]};
+                                     ke[2], shininess, gouraud[0], gouraud[1], gouraud[2],
+                                     material};
     return all[i];
   }
 };
@@ -549,13 +573,19 @@ bool resolveKernelAvailable() { return isaAvailable(Isa::Avx512); }
 void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRect& rect,
                  GBuffer& gb, bool simd, bool planes_zero) {
   const bool gouraud = !gb.gouraud.x.empty();
+  const bool coefficients = gb.hasPerPixelCoefficients();
   const bool perspective = camera.camera.projection == ProjectionType::Perspective;
   const PlanePointers planes(gb);
   Stage stage;
   const PlanePointers out(stage);
-  const int plane_count = gouraud ? kPlaneCount : kPlaneCount - 3;
-  float* destination[kPlaneCount];
-  for (int i = 0; i < kPlaneCount; ++i) destination[i] = planes.plane(i);
+  StreamedPlanes streamed;
+  for (const int i : {0, kMaterialPlane}) streamed.add(planes.plane(i), stage.v[i]);
+  streamed.full = streamed.count;
+  for (int i = 1; i < kCoefficientPlane; ++i) streamed.add(planes.plane(i), stage.v[i]);
+  if (coefficients)
+    for (int i = kCoefficientPlane; i < kGouraudPlane; ++i) streamed.add(planes.plane(i), stage.v[i]);
+  if (gouraud)
+    for (int i = kGouraudPlane; i < kMaterialPlane; ++i) streamed.add(planes.plane(i), stage.v[i]);
   const uint32_t* const visibility = gb.visibility.data();
   TilePrimitives& primitives = TilePrimitives::forThisThread();
   // The kernel addresses entries by 32-bit byte offsets: at most one entry per pixel.
@@ -575,6 +605,7 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
   ResolveSegmentInput segment;
   segment.entries = primitives.entries();
   segment.gouraud = gouraud;
+  segment.coefficients = coefficients;
   segment.da = image_plane.da;
   for (int k = 0; k < 3; ++k) {
     segment.right[k] = r[k];
@@ -621,11 +652,14 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
           }
         }
       }
+      for (int i = 0; i < x1 - x0; ++i) {
+        const uint32_t m = entry[i] >= 0 ? primitives.entry(entry[i]).material_index : kNoMaterial;
+        std::memcpy(&stage.v[kMaterialPlane][i], &m, sizeof m);
+      }
       if (planes_zero) {
-        streamCoveredLines(destination, gb.index(x0, y), &stage.v[0][0], kSegment, plane_count,
-                           x1 - x0, covered);
+        streamCoveredLines(streamed, gb.index(x0, y), x1 - x0, covered);
       } else {
-        streamRows(destination, gb.index(x0, y), &stage.v[0][0], kSegment, plane_count, x1 - x0);
+        streamRows(streamed, 0, streamed.count, gb.index(x0, y), 0, x1 - x0);
       }
     }
   }

@@ -39,10 +39,12 @@ bool rayTriangleBarycentrics(const Ray& ray, const DVec3& p0, const DVec3& p1, c
 // about 1e-12 relative for any triangle that is not edge-on to the ray.
 // With simd (and an AVX-512 build and CPU), the common pixels go through
 // the SIMD kernel (gbuffer/resolve_kernel.h), which writes the same bits.
+// The per-pixel coefficient planes are written when the G-buffer has them
+// (GBuffer::hasPerPixelCoefficients), the material plane always.
 // With planes_zero, the planes whose empty value is zero (all but depth,
-// visibility and view_depth) hold zero bits at rect's pixels already (fresh
-// memory, GBuffer::reshape): their zeros are then not written where a whole
-// 64-byte line of a plane shows no primitive.
+// visibility, view_depth and material) hold zero bits at rect's pixels
+// already (fresh memory, GBuffer::reshape): their zeros are then not written
+// where a whole 64-byte line of a plane shows no primitive.
 void resolveTile(const FrameGeometry& geometry, const FrameCamera& camera, const TileRect& rect,
                  GBuffer& gbuffer, bool simd = true, bool planes_zero = false);
 // Whether resolveTile's SIMD kernel is in this build and runs on this CPU.
@@ -70,6 +72,7 @@ struct PrimitiveResolve {
   double inv_det = 0.0;      // orthographic only
   Vec3 n0, n1, n2;           // vertex normals
   const Material* material = nullptr;
+  uint32_t material_index = kNoMaterial;  // into the frame's (the scene's) materials
   // The material's ka, kd, ks, ke (xyz each) and shininess, in that order:
   // what an untextured primitive writes, where the SIMD kernel reads it.
   float coefficients[13];

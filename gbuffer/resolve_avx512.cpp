@@ -827,12 +827,12 @@ uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage) {
     // ka, kd, ks, ke, shininess: the material's (PrimitiveResolve::coefficients),
     // one broadcast where every entry of the group has the same material.
     bool one_material = true;
-    for (int j = 1; j < g.count; ++j) {
+    for (int j = 1; in.coefficients && j < g.count; ++j) {
       one_material = one_material && *reinterpret_cast<const Material* const*>(g.entry[j] + offsetof(PR, material)) ==
                                          *reinterpret_cast<const Material* const*>(g.entry[0] + offsetof(PR, material));
     }
     const float* const first_coefficients = reinterpret_cast<const float*>(g.entry[0] + offsetof(PR, coefficients));
-    for (int k = 0; k < 13; ++k) {
+    for (int k = 0; in.coefficients && k < 13; ++k) {
       __m256 c = one_material ? _mm256_set1_ps(first_coefficients[k])
                               : g.f(offsetof(PR, coefficients) + size_t(k) * kFloat);
       if (textured != 0) {

@@ -38,6 +38,9 @@ struct ResolveSegmentInput {
   double da = 0.0;            // one pixel step in a (ImagePlane::da)
   float eye[3], forward[3];   // for the view depth
   bool gouraud = false;       // also the three Gouraud colour planes
+  // The coefficient planes (ka .. shininess) too; without, the kernel
+  // leaves them as they are (the G-buffer has no per-pixel coefficients).
+  bool coefficients = true;
 };
 
 inline constexpr int kResolveSegment = 64;
@@ -46,8 +49,9 @@ inline constexpr int kResolveSegment = 64;
 inline constexpr int kResolveKernelPlanes = 20;
 
 // Writes planes [0, kResolveKernelPlanes) of stage (kResolveSegment floats
-// each, contiguous) for in.count pixels, the empty values where uncovered;
-// with in.gouraud also the Gouraud colour planes that follow them.
+// each, contiguous) for in.count pixels, the empty values where uncovered
+// (planes 7 .. 19, the coefficients, only with in.coefficients); with
+// in.gouraud also the Gouraud colour planes that follow them.
 // Returns the pixels (bit i: pixel i) the caller must resolve itself: those
 // of shaded primitives that are not simd_textured among them.
 uint64_t resolveSegmentAvx512(const ResolveSegmentInput& in, float* stage);

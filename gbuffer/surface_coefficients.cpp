@@ -3,17 +3,13 @@
 namespace tessera {
 namespace {
 
-SurfaceCoefficients constants(const Material& m) {
-  return {m.ambient, m.diffuse, m.specular, m.emission, m.shininess};
-}
-
 // The material's coefficients with UV set k at uv[k] and vertex colour
 // `colour`.
 SurfaceCoefficients at(const FrameGeometry& g, uint32_t material, const Vec2 uv[2], Vec4 colour) {
   const Material& m = g.materials[material];
   const MaterialTextures& t = g.material_textures[material];
   const bool coloured = !g.color.empty();
-  if (!t.textured && !coloured) return constants(m);
+  if (!t.textured && !coloured) return materialCoefficients(m);
   return mappedCoefficients(m, t, colour, coloured, [&](const TextureSlot& slot) {
     return sampleSlot(slot, uv[slot.texcoord], Vec2(0.0f), Vec2(0.0f));
   });

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include <tessera/gbuffer.h>
 #include <tessera/material.h>
 
 #include "gbuffer/frame_geometry.h"
@@ -17,10 +18,7 @@
 
 namespace tessera {
 
-struct SurfaceCoefficients {
-  Vec3 ka, kd, ks, ke;
-  float shininess;
-};
+// SurfaceCoefficients: <tessera/gbuffer.h>.
 
 // The mapping, with `sample(slot)` giving a texture's linear RGBA at the
 // point and `colour` the interpolated COLOR_0 (or 1).
@@ -46,6 +44,12 @@ SurfaceCoefficients mappedCoefficients(const Material& m, const MaterialTextures
   out.ke = m.emission;
   if (!(fixed & kPhongEmission) && t.emissive.texture) out.ke *= Vec3(sample(t.emissive));
   return out;
+}
+
+// An untextured material's coefficients (what extras.phong or the loader's
+// mapping gave it): what the G-buffer's material table holds.
+inline SurfaceCoefficients materialCoefficients(const Material& m) {
+  return {m.ambient, m.diffuse, m.specular, m.emission, m.shininess};
 }
 
 // At vertex v, and at primitive p's centroid (the mean of its vertices' UVs

@@ -24,11 +24,12 @@ SurfacePoint surfaceAt(const GBuffer& gb, const FrameCamera& camera, size_t p) {
   sp.position = gb.position.get(p);
   sp.normal = gb.normal.get(p);
   sp.view = camera.viewDirection(sp.position);
-  sp.ka = gb.ka.get(p);
-  sp.kd = gb.kd.get(p);
-  sp.ks = gb.ks.get(p);
-  sp.ke = gb.ke.get(p);
-  sp.shininess = gb.shininess[p];
+  const SurfaceCoefficients c = gb.coefficients(p);
+  sp.ka = c.ka;
+  sp.kd = c.kd;
+  sp.ks = c.ks;
+  sp.ke = c.ke;
+  sp.shininess = c.shininess;
   return sp;
 }
 
@@ -42,7 +43,8 @@ void writePixel(RgbaImage& out, size_t p, const Vec3& c) {
 // The shading step walks the image in bands of this many rows: each
 // plane's band (30 KB at 1080p) is touched front to back, then the band's
 // part of every tile in the row of tiles is shaded with the tile's list.
-// Twenty planes' bands, 600 KB, stay in L2 until their tiles read them.
+// The planes' bands (9 of them, or 20 with per-pixel coefficients: up to
+// 600 KB) stay in L2 until their tiles read them.
 constexpr int kBandRows = 4;
 
 // Neighbouring tiles of a row with the same light list (the 1-light frame:
@@ -68,34 +70,28 @@ TileScratch& tileScratch() {
   return *scratch;
 }
 
-// The float planes the shading step reads (visibility aside).
-constexpr int kGatheredPlanes = 19;
-void gatheredPlanes(const GBuffer& gb, const float* (&planes)[kGatheredPlanes]) {
-  int k = 0;
-  for (const Plane3* p : {&gb.position, &gb.normal, &gb.ka, &gb.kd, &gb.ks, &gb.ke}) {
-    planes[k++] = p->x.data();
-    planes[k++] = p->y.data();
-    planes[k++] = p->z.data();
-  }
-  planes[k] = gb.shininess.data();
-}
-
-TilePlanes tilePlanes(const GBuffer& gb) {
-  const auto xyz = [](const Plane3& p, const float* (&dst)[3]) {
-    dst[0] = p.x.data();
-    dst[1] = p.y.data();
-    dst[2] = p.z.data();
+// The planes the shading step reads besides visibility (4-byte elements
+// each): position, normal, and the per-pixel coefficients or the material
+// plane.
+constexpr int kMaxGatheredPlanes = 19;
+struct GatheredPlanes {
+  const void* plane[kMaxGatheredPlanes];
+  int count = 0;
+};
+GatheredPlanes gatheredPlanes(const GBuffer& gb) {
+  GatheredPlanes g;
+  const auto add3 = [&](const Plane3& p) {
+    for (const Plane<float>* c : {&p.x, &p.y, &p.z}) g.plane[g.count++] = c->data();
   };
-  TilePlanes t;
-  t.visibility = gb.visibility.data();
-  xyz(gb.position, t.position);
-  xyz(gb.normal, t.normal);
-  t.shininess = gb.shininess.data();
-  xyz(gb.ka, t.ka);
-  xyz(gb.kd, t.kd);
-  xyz(gb.ks, t.ks);
-  xyz(gb.ke, t.ke);
-  return t;
+  add3(gb.position);
+  add3(gb.normal);
+  if (gb.hasPerPixelCoefficients()) {
+    for (const Plane3* p : {&gb.ka, &gb.kd, &gb.ks, &gb.ke}) add3(*p);
+    g.plane[g.count++] = gb.shininess.data();
+  } else {
+    g.plane[g.count++] = gb.material.data();
+  }
+  return g;
 }
 
 struct TileRect {
@@ -109,11 +105,11 @@ TileRect tileRect(const LightingTileGrid& grid, int tile) {
 
 // Touches every line of rows [y0, y1) of the planes the shading step reads,
 // each plane's band front to back. Returns a value that depends on them.
-uint32_t touchBand(const GBuffer& gb, const float* const (&planes)[kGatheredPlanes], int y0,
-                   int y1) {
+uint32_t touchBand(const GBuffer& gb, const GatheredPlanes& planes, int y0, int y1) {
   const size_t p = gb.index(0, y0), bytes = size_t(y1 - y0) * size_t(gb.width) * sizeof(float);
   uint32_t sum = touchLines(gb.visibility.data() + p, bytes);
-  for (const float* plane : planes) sum += touchLines(plane + p, bytes);
+  for (int k = 0; k < planes.count; ++k)
+    sum += touchLines(static_cast<const float*>(planes.plane[k]) + p, bytes);
   return sum;
 }
 
@@ -194,8 +190,7 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
   Stopwatch t0;
   std::atomic<uint64_t> evaluations{0}, covered{0};
   if (options.path == LightingPath::Simd) {
-    const float* planes[kGatheredPlanes];
-    gatheredPlanes(gb, planes);
+    const GatheredPlanes planes = gatheredPlanes(gb);
     SpanShading sh;
     sh.planes = tilePlanes(gb);
     sh.soa = &soa;

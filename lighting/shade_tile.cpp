@@ -26,6 +26,28 @@ TESSERA_DECLARE_KERNEL(kernel_avx512)
 
 LightSoAView viewOf(const LightSoA& s) { return LightSoAView{s.packed.data()}; }
 
+TilePlanes tilePlanes(const GBuffer& gb) {
+  const auto xyz = [](const Plane3& p, const float* (&dst)[3]) {
+    dst[0] = p.x.data();
+    dst[1] = p.y.data();
+    dst[2] = p.z.data();
+  };
+  TilePlanes t{};
+  t.visibility = gb.visibility.data();
+  xyz(gb.position, t.position);
+  xyz(gb.normal, t.normal);
+  if (gb.hasPerPixelCoefficients()) {
+    t.shininess = gb.shininess.data();
+    xyz(gb.ka, t.ka);
+    xyz(gb.kd, t.kd);
+    xyz(gb.ks, t.ks);
+    xyz(gb.ke, t.ke);
+  }
+  t.material = gb.material.data();
+  t.table = reinterpret_cast<const float*>(gb.material_coefficients.data());
+  return t;
+}
+
 void shadeTileKernel(KernelIsa isa, const KernelOptions& options, const TileShadingInput& in,
                      const LightSoA& soa, const uint32_t* lights, size_t light_count,
                      TileShadingOutput& out) {

@@ -103,7 +103,13 @@ void composeTile(KernelIsa isa, const float ambient[3], const TileMaterial& m,
 // on its own inputs (the kernel's per-block early outs skip exactly-zero
 // terms), so this gives the same bits as gathering the pixels one by one.
 
-// The G-buffer planes the span functions read, indexed by image pixel.
+// The G-buffer planes the span functions read, indexed by image pixel. The
+// coefficients come from the per-pixel planes where shininess is not null,
+// else from the material table: material[p] indexes `table`,
+// kCoefficientFloats floats per material in SurfaceCoefficients' order
+// (GBuffer::material_coefficients). A vector whose covered pixels share a
+// material (nearly all) reads it with one broadcast per coefficient, the
+// others with a gather.
 struct TilePlanes {
   const uint32_t* visibility;
   const float* position[3];
@@ -113,7 +119,10 @@ struct TilePlanes {
   const float* kd[3];
   const float* ks[3];
   const float* ke[3];
+  const uint32_t* material;
+  const float* table;
 };
+TilePlanes tilePlanes(const GBuffer& gb);
 
 // One vector of a span's image row: lanes [0, kernel width) from image
 // pixel `image` on; `lanes` has the bits of those in the span, `covered` of

@@ -278,6 +278,27 @@ void storeOut(float* p, typename W::F v) {
   W::storeMasked(p, firstLanes(W::kWidth), v);
 }
 
+// Where a vector's coefficients come from without per-pixel planes: its
+// covered lanes' materials, and whether they are all one (then broadcast).
+struct VectorMaterials {
+  typename V::I offsets;  // material * kCoefficientFloats, per lane
+  const float* uniform;   // the shared material's coefficients, or null
+};
+inline VectorMaterials vectorMaterials(const TilePlanes& planes, size_t p, uint32_t covered) {
+  VectorMaterials m;
+  const typename V::I ids = V::loadMaskedI(planes.material + p, covered);
+  const uint32_t first = planes.material[p + size_t(__builtin_ctz(covered))];
+  m.offsets = V::mulI(ids, V::set1I(kCoefficientFloats));
+  const bool same = (V::maskBits(V::eqI(ids, V::set1I(int32_t(first)))) & covered) == covered;
+  m.uniform = same ? planes.table + size_t(first) * kCoefficientFloats : nullptr;
+  return m;
+}
+// Coefficient k (SurfaceCoefficients' float order) of the lanes of `covered`.
+inline typename V::F tableCoefficient(const TilePlanes& planes, const VectorMaterials& m, int k,
+                                      uint32_t covered) {
+  return m.uniform ? V::set1(m.uniform[k]) : V::gatherMasked(planes.table + k, m.offsets, covered);
+}
+
 int gatherSpan(const TilePlanes& planes, const SpanRect& rect, float alpha_scale,
                const float* eye, const float* view, TileShadingInput& in, TileVector* vectors,
                int* covered) {
@@ -299,7 +320,11 @@ int gatherSpan(const TilePlanes& planes, const SpanRect& rect, float alpha_scale
       vectors[count++] = TileVector{p, lanes, bits, slot};
       if (bits == 0) continue;  // nothing to shade
       for (int c = 0; c < 6; ++c) V::store(dst[c] + slot, V::loadMasked(src[c] + p, bits));
-      V::store(in.alpha + slot, scale * V::loadMasked(planes.shininess + p, bits));
+      const F shininess =
+          planes.shininess ? V::loadMasked(planes.shininess + p, bits)
+                           : V::maskZero(bits, tableCoefficient(planes, vectorMaterials(planes, p, bits),
+                                                                12, bits));
+      V::store(in.alpha + slot, scale * shininess);
       slot += V::kWidth;
       pixels += __builtin_popcount(bits);
     }
@@ -341,12 +366,23 @@ void composeSpan(const float* ambient, const TilePlanes& planes, const TileVecto
     const size_t p = v.image;
     F value[5] = {zero, zero, zero, one, count};
     if (v.covered != 0) {
+      const bool per_pixel = planes.shininess != nullptr;
+      VectorMaterials m{};
+      if (!per_pixel) m = vectorMaterials(planes, p, v.covered);
       for (int ch = 0; ch < 3; ++ch) {  // compose()'s sum, channel by channel
         const int k = v.slot;
-        const F ka = V::loadMasked(planes.ka[ch] + p, v.covered);
-        const F kd = V::loadMasked(planes.kd[ch] + p, v.covered);
-        const F ks = V::loadMasked(planes.ks[ch] + p, v.covered);
-        const F ke = V::loadMasked(planes.ke[ch] + p, v.covered);
+        F ka, kd, ks, ke;
+        if (per_pixel) {
+          ka = V::loadMasked(planes.ka[ch] + p, v.covered);
+          kd = V::loadMasked(planes.kd[ch] + p, v.covered);
+          ks = V::loadMasked(planes.ks[ch] + p, v.covered);
+          ke = V::loadMasked(planes.ke[ch] + p, v.covered);
+        } else {  // the lanes outside v.covered are not stored
+          ka = tableCoefficient(planes, m, ch, v.covered);
+          kd = tableCoefficient(planes, m, 3 + ch, v.covered);
+          ks = tableCoefficient(planes, m, 6 + ch, v.covered);
+          ke = tableCoefficient(planes, m, 9 + ch, v.covered);
+        }
         value[ch] = V::fma(ks, V::load(s[ch] + k),
                            V::fma(kd, V::load(d[ch] + k), V::fma(ka, la[ch] + V::load(a[ch] + k), ke)));
       }

@@ -34,8 +34,12 @@ std::vector<std::string> frameExrChannels(const std::vector<Aov>& aovs) {
 namespace {
 
 // The channels of one AOV (the frame's planes), for its EXR part or file.
+// `albedo` holds the diffuse coefficients per pixel when the G-buffer keeps
+// them in its material table (filled here, on the first albedo AOV); the
+// channels point into it, so it must outlive them.
 Status aovChannels(const std::filesystem::path& path, Aov aov, const GBuffer& gb,
-                   const Plane<float>* light_count, bool half, std::vector<ImageChannel>& out) {
+                   const Plane<float>* light_count, bool half, Plane3& albedo,
+                   std::vector<ImageChannel>& out) {
   const ExrPixelType colour = half ? ExrPixelType::Half : ExrPixelType::Float;
   const ExrPixelType exact = ExrPixelType::Float;
   switch (aov) {
@@ -52,11 +56,17 @@ Status aovChannels(const std::filesystem::path& path, Aov aov, const GBuffer& gb
       out.push_back({"P.Y", gb.position.y.data(), exact});
       out.push_back({"P.Z", gb.position.z.data(), exact});
       break;
-    case Aov::Albedo:
-      out.push_back({"albedo.R", gb.kd.x.data(), colour});
-      out.push_back({"albedo.G", gb.kd.y.data(), colour});
-      out.push_back({"albedo.B", gb.kd.z.data(), colour});
+    case Aov::Albedo: {
+      const Plane3* kd = &gb.kd;
+      if (!gb.hasPerPixelCoefficients()) {
+        if (albedo.x.size() != gb.pixelCount()) albedo = gb.diffusePlane();
+        kd = &albedo;
+      }
+      out.push_back({"albedo.R", kd->x.data(), colour});
+      out.push_back({"albedo.G", kd->y.data(), colour});
+      out.push_back({"albedo.B", kd->z.data(), colour});
       break;
+    }
     case Aov::LightCount:
       if (!light_count || light_count->size() != gb.pixelCount())
         return makeError(ErrorKind::Usage, path.string() +
@@ -97,8 +107,10 @@ Status writeFrameExr(const std::filesystem::path& path, const RgbaImage& beauty,
                      const std::optional<PixelRect>& data_window,
                      const FrameExrOptions& options) {
   std::vector<ImageChannel> channels = beautyChannels(beauty, "", options.half);
+  Plane3 albedo;
   for (Aov aov : aovs) {
-    if (Status s = aovChannels(path, aov, gb, light_count, options.half, channels); !s) return s;
+    if (Status s = aovChannels(path, aov, gb, light_count, options.half, albedo, channels); !s)
+      return s;
   }
   if (data_window)
     return writeExr(path, beauty.width, beauty.height, channels, *data_window, options.exr);
@@ -182,9 +194,11 @@ Status writeFrameExrs(const std::filesystem::path& path, const Frame& frame,
         parts.front().channels.push_back(std::move(c));
     }
   }
+  Plane3 albedo;
   for (Aov aov : aovs) {
     std::vector<ImageChannel> channels;
-    if (Status s = aovChannels(path, aov, gb, &frame.light_count, options.half, channels); !s)
+    if (Status s = aovChannels(path, aov, gb, &frame.light_count, options.half, albedo, channels);
+        !s)
       return s;
     if (layout == ExrLayout::Parts) {
       parts.push_back({std::string(aovName(aov)), std::move(channels)});

@@ -84,8 +84,20 @@ std::vector<std::string> names(const py::object& value, const char* what) {
 
 // ---- the frame ----
 
+// The G-buffer's coefficients as planes: its own per-pixel planes, or the
+// material table expanded per pixel (once per frame, on first use).
+struct CoefficientPlanes {
+  const tessera::Plane3 *ka, *kd, *ks, *ke;
+  const tessera::Plane<float>* shininess;
+};
+struct ExpandedCoefficients {
+  tessera::Plane3 ka, kd, ks, ke;
+  tessera::Plane<float> shininess;
+};
+
 struct FrameHolder {
   std::shared_ptr<tessera::Frame> frame;
+  std::shared_ptr<ExpandedCoefficients> expanded;  // see coefficientPlanes
   std::vector<Aov> aovs;  // asked for at render time: write_exr's default
   std::string scene_path;
   std::string settings_text;  // the EXR header's tessera/settings, as the CLI writes it
@@ -108,6 +120,22 @@ struct FrameHolder {
   }
   bool hasLightCount() const {
     return frame->light_count.size() == frame->gbuffer.pixelCount() && frame->gbuffer.pixelCount() > 0;
+  }
+  // The planes stay as long as this holder (the Python Frame) does.
+  CoefficientPlanes coefficientPlanes() {
+    const tessera::GBuffer& g = frame->gbuffer;
+    if (g.hasPerPixelCoefficients()) return {&g.ka, &g.kd, &g.ks, &g.ke, &g.shininess};
+    if (!expanded) {
+      py::gil_scoped_release unlocked;
+      auto e = std::make_shared<ExpandedCoefficients>();
+      e->ka = g.ambientPlane();
+      e->kd = g.diffusePlane();
+      e->ks = g.specularPlane();
+      e->ke = g.emissionPlane();
+      e->shininess = g.shininessPlane();
+      expanded = std::move(e);
+    }
+    return {&expanded->ka, &expanded->kd, &expanded->ks, &expanded->ke, &expanded->shininess};
   }
 };
 
@@ -163,15 +191,20 @@ struct Channel {
   const char* name;
   const float* data;
 };
-std::vector<Channel> channels(const FrameHolder& f, const tessera::RgbaImage& img) {
+// `albedo` null: no albedo channels' data (their names only).
+std::vector<Channel> channels(const FrameHolder& f, const tessera::RgbaImage& img,
+                              const tessera::Plane3* albedo) {
   const tessera::GBuffer& g = f.frame->gbuffer;
+  const auto at = [](const tessera::Plane3* p, int k) -> const float* {
+    return p ? (k == 0 ? p->x : k == 1 ? p->y : p->z).data() : nullptr;
+  };
   std::vector<Channel> c = {{"R", img.r.data()}, {"G", img.g.data()}, {"B", img.b.data()},
                             {"A", img.a.data()}, {"Z", g.view_depth.data()},
                             {"N.X", g.normal.x.data()}, {"N.Y", g.normal.y.data()},
                             {"N.Z", g.normal.z.data()}, {"P.X", g.position.x.data()},
                             {"P.Y", g.position.y.data()}, {"P.Z", g.position.z.data()},
-                            {"albedo.R", g.kd.x.data()}, {"albedo.G", g.kd.y.data()},
-                            {"albedo.B", g.kd.z.data()}};
+                            {"albedo.R", at(albedo, 0)}, {"albedo.G", at(albedo, 1)},
+                            {"albedo.B", at(albedo, 2)}};
   if (f.hasLightCount()) c.push_back({"lightcount.Y", f.frame->light_count.data()});
   return c;
 }
@@ -198,7 +231,8 @@ py::array aovArray(const py::object& self, const std::string& name) {
       });
     case Aov::Albedo:
       return cached(f, "aov:albedo", [&] {
-        return interleave({g.kd.x.data(), g.kd.y.data(), g.kd.z.data()}, h, w);
+        const tessera::Plane3& kd = *f.coefficientPlanes().kd;
+        return interleave({kd.x.data(), kd.y.data(), kd.z.data()}, h, w);
       });
   }
   usage("unknown AOV '" + name + "'");
@@ -236,11 +270,13 @@ py::dict gbufferDict(const py::object& self) {
     static const char* const rgb[3] = {"r", "g", "b"};
     add3("position", g.position, xyz);
     add3("normal", g.normal, xyz);
-    add3("ka", g.ka, rgb);
-    add3("kd", g.kd, rgb);
-    add3("ks", g.ks, rgb);
-    add3("ke", g.ke, rgb);
-    out["shininess"] = planeView(self, g.shininess.data(), h, w);
+    out["material"] = planeView(self, g.material.data(), h, w);
+    const CoefficientPlanes c = f.coefficientPlanes();
+    add3("ka", *c.ka, rgb);
+    add3("kd", *c.kd, rgb);
+    add3("ks", *c.ks, rgb);
+    add3("ke", *c.ke, rgb);
+    out["shininess"] = planeView(self, c.shininess->data(), h, w);
     if (g.gouraud.x.size() == g.pixelCount() && g.pixelCount() > 0) add3("gouraud", g.gouraud, rgb);
     return out;
   }
@@ -459,6 +495,7 @@ std::shared_ptr<FrameHolder> render(const py::object& renderer_obj, const SceneR
 
 void bindRender(py::module_& m) {
   m.attr("NO_PRIMITIVE") = tessera::kNoPrimitive;
+  m.attr("NO_MATERIAL") = tessera::kNoMaterial;
   m.attr("BACK_FACE_BIT") = tessera::kBackFaceBit;
   m.attr("PRIMITIVE_MASK") = tessera::kPrimitiveMask;
   m.attr("VARIANTS") = py::make_tuple("phong", "gouraud", "flat", "toon");
@@ -531,7 +568,8 @@ void bindRender(py::module_& m) {
         FrameHolder& f = self.cast<FrameHolder&>();
         const tessera::RgbaImage& img = f.image(variant);
         std::string known;
-        for (const Channel& ch : channels(f, img)) {
+        const bool albedo = name.rfind("albedo.", 0) == 0;
+        for (const Channel& ch : channels(f, img, albedo ? f.coefficientPlanes().kd : nullptr)) {
           if (name == ch.name) return planeView(self, ch.data, f.height(), f.width());
           known += (known.empty() ? "" : ", ") + std::string(ch.name);
         }
@@ -545,7 +583,8 @@ void bindRender(py::module_& m) {
       "channels",
       [](const FrameHolder& f) {
         std::vector<std::string> out;
-        for (const Channel& c : channels(f, f.frame->images.front().image)) out.emplace_back(c.name);
+        for (const Channel& c : channels(f, f.frame->images.front().image, nullptr))
+          out.emplace_back(c.name);
         return out;
       },
       "The names frame.channel accepts.");
@@ -556,10 +595,14 @@ void bindRender(py::module_& m) {
       "    visibility   uint32   primitive id | BACK_FACE_BIT; NO_PRIMITIVE where empty\n"
       "    view_depth   float32  -z_view, +inf where empty (the depth AOV)\n"
       "    position.x/y/z, normal.x/y/z                 float32 world space\n"
-      "    ka.r/g/b, kd.r/g/b, ks.r/g/b, ke.r/g/b       float32 material per pixel\n"
+      "    material     uint32   the scene's material index; NO_MATERIAL where empty\n"
+      "    ka.r/g/b, kd.r/g/b, ks.r/g/b, ke.r/g/b       float32 coefficients per pixel\n"
       "    shininess    float32\n"
       "    gouraud.r/g/b  float32, only when the gouraud variant was rendered\n"
-      "A new dict each time (about 30 us), of views of the same memory.\n"
+      "A new dict each time (about 30 us), of views of the same memory. A frame\n"
+      "without textures or vertex colours keeps its coefficients per material; its\n"
+      "ka .. shininess planes are then expanded from the materials on first use\n"
+      "(once per frame, 13 float32 planes) and the views are of those.\n"
       "primitive_id() and back_face() decode visibility.");
   frame.def(
       "primitive_id",

@@ -41,6 +41,7 @@ FrameFootprint estimateFrame(const FrameSize& size) {
   uint64_t per_pixel = static_cast<uint64_t>(GBuffer::kBytesPerPixel) +
                        kImageBytesPerPixel * std::max<size_t>(1, size.variants);
   if (size.gouraud) per_pixel += kGouraudBytesPerPixel;
+  if (size.per_pixel_coefficients) per_pixel += GBuffer::kCoefficientBytesPerPixel;
   f.pixels = saturatingMul(pixels, per_pixel);
   f.geometry = saturatingAdd(saturatingMul(size.instanced_vertices, kBytesPerVertex),
                              saturatingMul(size.triangles, kBytesPerTriangle));
@@ -70,7 +71,10 @@ Status checkFrameBudget(const Scene& scene, const RenderSettings& settings,
     const Mesh& mesh = scene.meshes[inst.mesh];
     size.instanced_vertices = saturatingAdd(size.instanced_vertices, mesh.positions.size());
     size.triangles = saturatingAdd(size.triangles, mesh.triangleCount());
+    size.per_pixel_coefficients = size.per_pixel_coefficients || !mesh.colors.empty();
   }
+  for (const Material& m : scene.materials)
+    size.per_pixel_coefficients = size.per_pixel_coefficients || m.textured();
   size.lights = scene.lights.size() + 1;  // the default rig may add one
   size.variants = settings.variants.size();
   for (ShadingVariant v : settings.variants) size.gouraud = size.gouraud || v == ShadingVariant::Gouraud;

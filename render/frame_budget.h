@@ -36,6 +36,8 @@ struct FrameSize {
   uint64_t lights = 0;
   size_t variants = 1;
   bool gouraud = false;  // adds a G-buffer plane and per-vertex colours
+  // Textures or vertex colours: the G-buffer's per-pixel coefficient planes.
+  bool per_pixel_coefficients = false;
 };
 
 FrameFootprint estimateFrame(const FrameSize& size);

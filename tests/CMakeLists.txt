@@ -13,6 +13,7 @@ add_executable(tessera_tests
   test_frames.cpp
   test_default_scene.cpp
   test_gbuffer_fresh.cpp
+  test_gbuffer_materials.cpp
   test_gltf_fast_path.cpp
   test_gltf_loader.cpp
   test_json_reader.cpp

@@ -62,6 +62,7 @@ void scribble(GBuffer& g, uint32_t seed) {
     g.depth[i] = 0.5f;
     g.view_depth[i] = 3.0f;
     g.visibility[i] = 7u;
+    g.material[i] = 5u;
   }
 }
 
@@ -72,7 +73,8 @@ void expectEmptyValuesWhereEmpty(GBuffer& g, const std::string& what) {
   for (size_t i = 0; i < g.pixelCount(); ++i) {
     if (isCovered(g.visibility[i])) continue;
     ++empty;
-    bool ok = g.depth[i] == -1.0f && g.view_depth[i] == std::numeric_limits<float>::infinity();
+    bool ok = g.depth[i] == -1.0f && g.view_depth[i] == std::numeric_limits<float>::infinity() &&
+              g.material[i] == kNoMaterial;
     for (const Plane<float>* p : zeros) {
       if (p->empty()) continue;  // the Gouraud planes when not asked for
       uint32_t bits;
@@ -119,18 +121,28 @@ SparseFrame sparseFrame(bool gouraud) {
 }
 
 TEST(GBufferFresh, ReshapeClaimsZerosOnlyWhenThePlanesHoldThem) {
-  for (bool gouraud : {false, true}) {
-    GBuffer g;
-    // New planes of their own mappings: fresh, and all zero.
-    ASSERT_TRUE(g.reshape(kW, kH, gouraud));
-    for (Plane<float>* p : zeroPlanes(g)) EXPECT_TRUE(allZeroBits(*p)) << gouraud;
-    scribble(g, 1u);
-    EXPECT_FALSE(g.reshape(kW, kH, gouraud)) << "same shape: the memory is kept as it is";
-    // The same pixel count in another shape keeps the (scribbled) memory.
-    EXPECT_FALSE(g.reshape(kH, kW, gouraud));
-    EXPECT_EQ(g.width, kH);
-    // Asking for the Gouraud planes newly: they are fresh, the others not.
-    if (!gouraud) EXPECT_FALSE(g.reshape(kH, kW, true));
+  for (bool per_pixel : {false, true}) {
+    for (bool gouraud : {false, true}) {
+      const std::string what = std::string(per_pixel ? "per-pixel" : "table") +
+                               (gouraud ? ", gouraud" : "");
+      GBuffer g;
+      // New planes of their own mappings: fresh, and all zero.
+      ASSERT_TRUE(g.reshape(kW, kH, gouraud, per_pixel)) << what;
+      EXPECT_EQ(g.hasPerPixelCoefficients(), per_pixel) << what;
+      EXPECT_EQ(g.ka.x.size(), per_pixel ? size_t(kW) * kH : 0u) << what;
+      EXPECT_EQ(g.material.size(), size_t(kW) * kH) << what;
+      for (Plane<float>* p : zeroPlanes(g)) EXPECT_TRUE(allZeroBits(*p)) << what;
+      scribble(g, 1u);
+      EXPECT_FALSE(g.reshape(kW, kH, gouraud, per_pixel)) << "same shape: the memory is kept as it is";
+      // The same pixel count in another shape keeps the (scribbled) memory.
+      EXPECT_FALSE(g.reshape(kH, kW, gouraud, per_pixel)) << what;
+      EXPECT_EQ(g.width, kH);
+      // Asking for the Gouraud or coefficient planes newly: they are fresh,
+      // the others not.
+      if (!gouraud) EXPECT_FALSE(g.reshape(kH, kW, true, per_pixel)) << what;
+      EXPECT_FALSE(g.reshape(kH, kW, true, !per_pixel)) << what;
+      EXPECT_EQ(g.hasPerPixelCoefficients(), !per_pixel) << what;
+    }
   }
 }
 
@@ -141,13 +153,17 @@ TEST(GBufferFresh, FreshReusedAndScribbledBuffersGetTheSamePlanes) {
   for (bool gouraud : {false, true}) {
     const SparseFrame f = sparseFrame(gouraud);
     for (raster::RasterIsa isa : isas) {
-      for (int tile : {16, 24, 64}) {
+      // The per-pixel coefficient planes on one tile size (the table's
+      // frames have none to write).
+      for (int tile : {16, 24, 64, -64}) {
         RasterSettings s;
-        s.tile_size = tile;
+        s.tile_size = std::abs(tile);
+        s.per_pixel_coefficients = tile < 0;
         s.gouraud = gouraud;
         s.isa = isa;
         const std::string what = std::string(raster::rasterIsaName(isa)) + ", tile " +
-                                 std::to_string(tile) + (gouraud ? ", gouraud" : "");
+                                 std::to_string(tile) + (gouraud ? ", gouraud" : "") +
+                                 (s.per_pixel_coefficients ? ", per-pixel" : "");
         GBuffer fresh;
         renderGBuffer(f.geometry, f.camera, s, fresh);
         expectEmptyValuesWhereEmpty(fresh, what + ", fresh");

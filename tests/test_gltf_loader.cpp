@@ -1231,13 +1231,18 @@ TEST_F(GltfLimits, VersionOtherThanTwoIsRefused) {
 // own planes (every G-buffer plane, the Gouraud colours, each variant's four
 // image planes), and is not wildly above it; the check refuses exactly past
 // the estimate and names the file.
+// With vertex colours the G-buffer has its per-pixel coefficient planes,
+// without them its material table.
 TEST(ResourceBudget, FrameFootprintBoundsTheFramesPlanes) {
+  for (bool coloured : {false, true}) {
+  SCOPED_TRACE(coloured ? "vertex colours" : "no vertex colours");
   Scene scene;
   scene.materials.push_back(phongMaterial(Vec3(0.5f), Vec3(0.5f), 8.0f));
   Mesh tri;
   tri.positions = {{-1, -1, -3}, {1, -1, -3}, {0, 1, -3}};
   tri.normals.assign(3, Vec3(0, 0, 1));
   tri.indices = {0, 1, 2};
+  if (coloured) tri.colors.assign(3, Vec4(1.0f, 0.5f, 0.5f, 1.0f));
   scene.meshes.push_back(tri);
   scene.instances.push_back({0, Mat4(1.0f)});
   RenderSettings settings;
@@ -1247,6 +1252,7 @@ TEST(ResourceBudget, FrameFootprintBoundsTheFramesPlanes) {
   Expected<Frame> frame = render(scene, settings);
   ASSERT_TRUE(frame.ok()) << frame.error().message;
   const GBuffer& gb = frame->gbuffer;
+  ASSERT_EQ(gb.hasPerPixelCoefficients(), coloured);
   uint64_t bytes = 0;
   auto add = [&](const auto& plane) { bytes += plane.size() * sizeof(plane[0]); };
   for (const Plane3* p3 : {&gb.position, &gb.normal, &gb.ka, &gb.kd, &gb.ks, &gb.ke, &gb.gouraud}) {
@@ -1257,6 +1263,7 @@ TEST(ResourceBudget, FrameFootprintBoundsTheFramesPlanes) {
   add(gb.depth);
   add(gb.visibility);
   add(gb.view_depth);
+  add(gb.material);
   add(gb.shininess);
   for (const VariantImage& vi : frame->images) {
     add(vi.image.r);
@@ -1270,6 +1277,7 @@ TEST(ResourceBudget, FrameFootprintBoundsTheFramesPlanes) {
   size.height = 70;
   size.variants = 3;
   size.gouraud = true;
+  size.per_pixel_coefficients = coloured;
   const FrameFootprint f = estimateFrame(size);
   EXPECT_GE(f.pixels, bytes);
   EXPECT_LE(f.pixels, bytes + bytes / 2) << "the estimate should stay near the real planes";
@@ -1279,6 +1287,7 @@ TEST(ResourceBudget, FrameFootprintBoundsTheFramesPlanes) {
   EXPECT_EQ(over.error().kind, ErrorKind::Resource);
   EXPECT_NE(over.error().message.find("scene.gltf"), std::string::npos);
   EXPECT_NE(over.error().message.find("memory budget"), std::string::npos);
+  }
 }
 
 TEST(ResourceBudget, TrianglesAndLightsCountAndNothingOverflows) {

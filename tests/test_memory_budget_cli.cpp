@@ -66,7 +66,10 @@ class MemoryBudgetCli : public ::testing::Test {
   fs::path dir_;
 };
 
-constexpr long kLimitKb = 1600000;  // 1.53 GiB of address space
+// 840 MiB of address space: the default budget, half of it, is below the
+// 4K frame's estimate (449 MiB: a 40-byte G-buffer pixel and a 16-byte
+// image pixel), which the frame then fits in.
+constexpr long kLimitKb = 860000;
 
 TEST_F(MemoryBudgetCli, TheFlagRaisesTheBudgetAboveTheDefault) {
   if (kSanitized) GTEST_SKIP() << "a sanitizer reserves terabytes of address space: no ulimit -v";
@@ -77,15 +80,15 @@ TEST_F(MemoryBudgetCli, TheFlagRaisesTheBudgetAboveTheDefault) {
   EXPECT_NE(refused.err.find("--memory-budget"), std::string::npos) << refused.err;
   EXPECT_FALSE(fs::exists(dir_ / "out.exr"));
 
-  const CliResult raised = render4k("--memory-budget 1200", kLimitKb);
+  const CliResult raised = render4k("--memory-budget 700", kLimitKb);
   EXPECT_EQ(raised.code, 0) << raised.err;
   EXPECT_TRUE(fs::exists(dir_ / "out.exr"));
 }
 
 TEST_F(MemoryBudgetCli, TheFlagLowersTheBudgetBelowTheFrame) {
-  const CliResult lowered = render4k("--memory-budget 600", 0);
+  const CliResult lowered = render4k("--memory-budget 300", 0);
   EXPECT_EQ(lowered.code, 5) << lowered.err;
-  EXPECT_NE(lowered.err.find("over the memory budget of 600 MiB"), std::string::npos)
+  EXPECT_NE(lowered.err.find("over the memory budget of 300 MiB"), std::string::npos)
       << lowered.err;
   EXPECT_FALSE(fs::exists(dir_ / "out.exr"));
 }

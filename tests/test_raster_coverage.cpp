@@ -940,6 +940,8 @@ TEST(ResolveKernel, WritesTheScalarResolvesBits) {
     simd.tile_size = scalar.tile_size = tile;
     simd.isa = raster::RasterIsa::Avx512;
     scalar.isa = raster::RasterIsa::Scalar;
+    // The kernel's coefficient planes too, which the table's frames do without.
+    simd.per_pixel_coefficients = scalar.per_pixel_coefficients = true;
     GBuffer a, b;
     const GBufferPassStats sa = renderGBuffer(*g, camera, simd, a);
     renderGBuffer(*g, camera, scalar, b);
@@ -951,6 +953,8 @@ TEST(ResolveKernel, WritesTheScalarResolvesBits) {
     const std::string what = "tile " + std::to_string(tile);
     EXPECT_TRUE(SameBits(a.visibility, b.visibility)) << what;
     EXPECT_TRUE(SameBits(a.view_depth, b.view_depth)) << what;
+    EXPECT_TRUE(SameBits(a.material, b.material)) << what;
+    ASSERT_TRUE(a.hasPerPixelCoefficients() && b.hasPerPixelCoefficients()) << what;
     const Plane<float>* planes_a[] = {&a.position.x, &a.position.y, &a.position.z, &a.normal.x,
                                       &a.normal.y,   &a.normal.z,   &a.ka.x,       &a.ka.y,
                                       &a.ka.z,       &a.kd.x,       &a.kd.y,       &a.kd.z,

@@ -208,7 +208,7 @@ TEST(RenderClosedForm, GBufferMatchesRayPlaneIntersection) {
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(got[a], p[a], 2e-6 * glm::length(p));
     const Vec3 n = gb.normal.get(i);
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(n[a], normal[a], 1e-6);
-    EXPECT_EQ(gb.kd.get(i), testMaterial().diffuse);
+    EXPECT_EQ(gb.coefficients(i).kd, testMaterial().diffuse);
   }
 }
 

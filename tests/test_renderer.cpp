@@ -386,8 +386,10 @@ TEST(Renderer, ARegionEqualsTheFullFrameInsideItAndIsEmptyOutside) {
             };
             bool ok = a.visibility[p] == b.visibility[p] && same(a.view_depth, b.view_depth) &&
                       same(a.depth, b.depth) && same(a.normal.x, b.normal.x) &&
-                      same(a.position.z, b.position.z) && same(a.kd.y, b.kd.y) &&
-                      same(a.shininess, b.shininess) && same(part.light_count, full.light_count);
+                      same(a.position.z, b.position.z) && a.material[p] == b.material[p] &&
+                      a.coefficients(p).kd.y == b.coefficients(p).kd.y &&
+                      a.coefficients(p).shininess == b.coefficients(p).shininess &&
+                      same(part.light_count, full.light_count);
             for (size_t i = 0; i < part.images.size(); ++i) {
               const RgbaImage& u = part.images[i].image;
               const RgbaImage& v = full.images[i].image;

@@ -95,13 +95,13 @@ TEST_P(SampleModels, LoadsAndRendersAConsistentGBuffer) {
       ++covered;
       const Vec3 n = gb.normal.get(p);
       ASSERT_NEAR(glm::length(n), 1.0f, 1e-4f) << x << "," << y;
-      for (const Plane3* plane : {&gb.position, &gb.ka, &gb.kd, &gb.ks, &gb.ke}) {
-        const Vec3 v = plane->get(p);
+      ASSERT_TRUE(isFinite(gb.position.get(p))) << x << "," << y;
+      const SurfaceCoefficients c = gb.coefficients(p);
+      for (const Vec3& v : {c.ka, c.kd, c.ks, c.ke}) {
         ASSERT_TRUE(isFinite(v)) << x << "," << y;
+        ASSERT_GE(std::fmin(v.x, std::fmin(v.y, v.z)), 0.0f);
       }
-      for (const Plane3* plane : {&gb.ka, &gb.kd, &gb.ks, &gb.ke})
-        ASSERT_GE(std::fmin(plane->get(p).x, std::fmin(plane->get(p).y, plane->get(p).z)), 0.0f);
-      ASSERT_TRUE(std::isfinite(gb.shininess[p]) && gb.shininess[p] >= 0.0f);
+      ASSERT_TRUE(std::isfinite(c.shininess) && c.shininess >= 0.0f);
       ASSERT_TRUE(std::isfinite(gb.view_depth[p]) && gb.view_depth[p] > 0.0f);
     }
   }

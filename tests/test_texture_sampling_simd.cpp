@@ -206,6 +206,8 @@ bool sameBits(const Plane<T>& a, const Plane<T>& b) {
 void expectSameGBuffer(const GBuffer& a, const GBuffer& b, const std::string& what) {
   EXPECT_TRUE(sameBits(a.visibility, b.visibility)) << what;
   EXPECT_TRUE(sameBits(a.view_depth, b.view_depth)) << what;
+  EXPECT_TRUE(sameBits(a.material, b.material)) << what;
+  EXPECT_EQ(a.hasPerPixelCoefficients(), b.hasPerPixelCoefficients()) << what;
   const Plane<float>* pa[] = {&a.position.x, &a.position.y, &a.position.z, &a.normal.x, &a.normal.y,
                               &a.normal.z,   &a.ka.x,       &a.ka.y,       &a.ka.z,     &a.kd.x,
                               &a.kd.y,       &a.kd.z,       &a.ks.x,       &a.ks.y,     &a.ks.z,

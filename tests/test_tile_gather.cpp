@@ -28,22 +28,50 @@ class TileGather : public ::testing::TestWithParam<KernelIsa> {
 bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
 
 // Random planes of a width x height image with random coverage (some rows
-// whole, some empty), and a span of it at an odd offset and width.
+// whole, some empty), and a span of it at an odd offset and width. The
+// coefficients (data[6 ..]) are those of a few random materials, each
+// pixel's material random (rows 0 and 5 changing pixel by pixel, the others
+// in runs), and the view reads them from the per-pixel planes or, with
+// `table`, from the material plane and table (TilePlanes): the same values
+// either way.
 struct Planes {
   int width = 53, height = 9;
-  std::vector<uint32_t> visibility;
+  std::vector<uint32_t> visibility, material;
   std::vector<float> data[19];  // position, normal, shininess, ka, kd, ks, ke
+  std::vector<SurfaceCoefficients> table;
   TilePlanes view{};
   SpanRect rect{3, 1, 40, 8, 53};
 
-  explicit Planes(uint32_t seed) {
+  Planes(uint32_t seed, bool from_table) {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-2.0f, 2.0f);
     for (auto& d : data) {
       d.resize(size_t(width * height));
       for (float& v : d) v = u(rng);
     }
-    for (float& v : data[6]) v = std::abs(v) * 40.0f;  // shininess
+    table.resize(5);
+    for (SurfaceCoefficients& c : table) {
+      for (Vec3* v : {&c.ka, &c.kd, &c.ks, &c.ke}) *v = Vec3(u(rng), u(rng), u(rng));
+      c.shininess = std::abs(u(rng)) * 40.0f;
+    }
+    material.resize(size_t(width * height));
+    std::uniform_int_distribution<uint32_t> pick(0, uint32_t(table.size() - 1));
+    uint32_t run = 0;
+    for (int y = 0; y < height; ++y) {
+      for (int x = 0; x < width; ++x) {
+        if (y == 0 || y == 5 || x % 13 == 0) run = pick(rng);
+        const size_t q = size_t(y * width + x);
+        material[q] = run;
+        const SurfaceCoefficients& c = table[run];
+        data[6][q] = c.shininess;
+        for (int k = 0; k < 3; ++k) {
+          data[7 + k][q] = c.ka[k];
+          data[10 + k][q] = c.kd[k];
+          data[13 + k][q] = c.ks[k];
+          data[16 + k][q] = c.ke[k];
+        }
+      }
+    }
     std::bernoulli_distribution covered(0.7);
     visibility.resize(size_t(width * height));
     for (int y = 0; y < height; ++y)
@@ -54,12 +82,15 @@ struct Planes {
     for (int c = 0; c < 3; ++c) {
       view.position[c] = data[c].data();
       view.normal[c] = data[3 + c].data();
+      if (from_table) continue;
       view.ka[c] = data[7 + c].data();
       view.kd[c] = data[10 + c].data();
       view.ks[c] = data[13 + c].data();
       view.ke[c] = data[16 + c].data();
     }
-    view.shininess = data[6].data();
+    view.shininess = from_table ? nullptr : data[6].data();
+    view.material = material.data();
+    view.table = reinterpret_cast<const float*>(table.data());
   }
   bool covered(size_t p) const { return visibility[p] != kNoPrimitive; }
   bool inRect(size_t p) const {
@@ -73,8 +104,8 @@ struct Planes {
 // vectors are tileViewVectors' for those positions (or the constant view).
 TEST_P(TileGather, GatherSpanHoldsThePlanesAndViewVectorsOfTheCoveredPixels) {
   const KernelIsa isa = GetParam();
-  for (uint32_t seed : {1u, 2u, 3u}) {
-    const Planes p(seed);
+  for (uint32_t seed : {1u, 2u, 3u, 4u}) {
+    const Planes p(seed, seed % 2 == 0);
     const float eye[3] = {0.3f, -0.7f, 5.0f}, view[3] = {0.0f, 0.6f, 0.8f};
     for (bool ortho : {false, true}) {
       const float alpha_scale = ortho ? 4.0f : 1.0f;
@@ -128,7 +159,9 @@ TEST_P(TileGather, GatherSpanHoldsThePlanesAndViewVectorsOfTheCoveredPixels) {
 // the others, nothing outside the span.
 TEST_P(TileGather, ComposeSpanWritesTheComposedColourAndZerosElsewhere) {
   const KernelIsa isa = GetParam();
-  const Planes p(7);
+  for (bool from_table : {false, true}) {
+  SCOPED_TRACE(from_table ? "material table" : "per-pixel planes");
+  const Planes p(7, from_table);
   auto in = std::make_unique<TileShadingInput>();
   std::vector<TileVector> vectors(kMaxTilePixels);
   int covered = 0;
@@ -179,6 +212,7 @@ TEST_P(TileGather, ComposeSpanWritesTheComposedColourAndZerosElsewhere) {
       if (!p.inRect(q))
         for (auto& plane : img) ASSERT_EQ(plane[q], -9.0f) << q;
   }
+  }
 }
 
 // Every tile on its own, from the plain forms: the covered pixels copied
@@ -202,6 +236,11 @@ void tileByTile(const testing::LitScene& ls, const LightSet& lights, const Light
   const ShadingSettings settings;
   const float eye[3] = {ls.camera.eye.x, ls.camera.eye.y, ls.camera.eye.z};
   const float ambient[3] = {lights.ambient.x, lights.ambient.y, lights.ambient.z};
+  // The coefficients per pixel, whether the G-buffer has them as planes or
+  // in its material table.
+  const Plane<float> shininess = gb.shininessPlane();
+  const Plane3 ka = gb.ambientPlane(), kd = gb.diffusePlane(), ks = gb.specularPlane(),
+               ke = gb.emissionPlane();
   for (int tile = 0; tile < grid.count(); ++tile) {
     const int x0 = (tile % grid.tiles_x) * grid.tile, y0 = (tile / grid.tiles_x) * grid.tile;
     std::vector<size_t> pixels;
@@ -216,10 +255,10 @@ void tileByTile(const testing::LitScene& ls, const LightSet& lights, const Light
                             m->ks_g,  m->ks_b,  m->ke_r,  m->ke_g,  m->ke_b};
     const float* const src[19] = {
         gb.position.x.data(), gb.position.y.data(), gb.position.z.data(), gb.normal.x.data(),
-        gb.normal.y.data(),   gb.normal.z.data(),   gb.shininess.data(),  gb.ka.x.data(),
-        gb.ka.y.data(),       gb.ka.z.data(),       gb.kd.x.data(),       gb.kd.y.data(),
-        gb.kd.z.data(),       gb.ks.x.data(),       gb.ks.y.data(),       gb.ks.z.data(),
-        gb.ke.x.data(),       gb.ke.y.data(),       gb.ke.z.data()};
+        gb.normal.y.data(),   gb.normal.z.data(),   shininess.data(),     ka.x.data(),
+        ka.y.data(),          ka.z.data(),          kd.x.data(),          kd.y.data(),
+        kd.z.data(),          ks.x.data(),          ks.y.data(),          ks.z.data(),
+        ke.x.data(),          ke.y.data(),          ke.z.data()};
     for (int a = 0; a < 19; ++a) {
       std::fill_n(dst[a], padded, a == 5 || a == 6 ? 1.0f : 0.0f);  // inert: nz = alpha = 1
       for (int i = 0; i < n; ++i) dst[a][i] = src[a][pixels[size_t(i)]];

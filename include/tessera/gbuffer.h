@@ -10,11 +10,23 @@
 //   position       3 float 12   world-space position
 //   normal         3 float 12   world-space shading normal, unit, facing the viewer
 //                               when a back face of a double-sided material is drawn
-//   ka, kd, ks, ke 12 float 48  material coefficients per pixel (so textures can vary
-//                               them per pixel without a material look-up)
-//   shininess      float    4
+//   material       uint32   4   the scene's material index; kNoMaterial where empty
 //                         ----
-//                          88 bytes per pixel (1920x1080: 182 MB)
+//                          40 bytes per pixel (1920x1080: 83 MB)
+//
+// The Phong coefficients (ka, kd, ks, ke, shininess) of a pixel come from
+// one of two places:
+//   - material_coefficients[material[i]], the material's own coefficients:
+//     a frame whose materials have no textures and whose meshes no vertex
+//     colours, where every pixel of a material has the same coefficients;
+//   - the per-pixel planes ka, kd, ks, ke (xyz each) and shininess, 52 more
+//     bytes a pixel (1080p: 108 MB), present only when the coefficients vary
+//     within a material (textures, vertex colours) or were asked for
+//     (RasterSettings::per_pixel_coefficients, or allocate's default for a
+//     G-buffer filled by hand). They then hold every pixel's coefficients.
+// coefficients(i) reads either. A frame drawn without the planes moves 56%
+// less memory through the G-buffer and lighting passes.
+//
 //   gouraud        3 float 12   vertex-lit colour, only when Gouraud shading is asked for
 //
 // Primitive ids index the frame's primitive table (gbuffer/frame_geometry.h),
@@ -46,7 +58,18 @@ struct Plane3 {
   void set(size_t i, const Vec3& v) { x[i] = v.x; y[i] = v.y; z[i] = v.z; }
 };
 
+// A surface's Phong coefficients (docs/shading-model.md "Inputs at a
+// surface point"): 13 floats, in this order (the lighting kernels read the
+// table as floats).
+struct SurfaceCoefficients {
+  Vec3 ka{0.0f}, kd{0.0f}, ks{0.0f}, ke{0.0f};
+  float shininess = 0.0f;
+};
+static_assert(sizeof(SurfaceCoefficients) == 13 * sizeof(float));
+inline constexpr int kCoefficientFloats = 13;
+
 inline constexpr uint32_t kNoPrimitive = 0xFFFFFFFFu;
+inline constexpr uint32_t kNoMaterial = 0xFFFFFFFFu;
 inline constexpr uint32_t kBackFaceBit = 0x80000000u;
 inline constexpr uint32_t kPrimitiveMask = 0x7FFFFFFFu;
 
@@ -60,11 +83,16 @@ struct GBuffer {
   Plane<uint32_t> visibility;
   Plane<float> view_depth;
   Plane3 position, normal;
-  Plane3 ka, kd, ks, ke;
-  Plane<float> shininess;
+  Plane<uint32_t> material;
+  // Per material of the scene (its materials' order), what its pixels hold
+  // without the per-pixel planes.
+  std::vector<SurfaceCoefficients> material_coefficients;
+  Plane3 ka, kd, ks, ke;   // empty unless hasPerPixelCoefficients()
+  Plane<float> shininess;  // likewise
   Plane3 gouraud;  // empty unless requested
 
-  static constexpr int kBytesPerPixel = 88;
+  static constexpr int kBytesPerPixel = 40;
+  static constexpr int kCoefficientBytesPerPixel = 52;  // the per-pixel planes
 
   GBuffer() = default;
   GBuffer(const GBuffer&) = delete;  // 180 MB at 1080p: never copied by accident
@@ -75,17 +103,40 @@ struct GBuffer {
   size_t pixelCount() const { return size_t(width) * size_t(height); }
   size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
 
-  // Sizes every plane and clears it to the empty value.
-  void allocate(int w, int h, bool with_gouraud);
+  bool hasPerPixelCoefficients() const {
+    return !shininess.empty() && shininess.size() == pixelCount();
+  }
+  // The coefficients at pixel i, from the planes or the material table; all
+  // zero where no primitive is visible.
+  SurfaceCoefficients coefficients(size_t i) const {
+    if (hasPerPixelCoefficients()) return {ka.get(i), kd.get(i), ks.get(i), ke.get(i), shininess[i]};
+    const uint32_t m = material[i];
+    return m < material_coefficients.size() ? material_coefficients[m] : SurfaceCoefficients{};
+  }
+
+  // One coefficient per pixel as a plane of its own (copied from the plane,
+  // or expanded from the material table), zero where empty: for readers
+  // that want a plane either way (the albedo AOV is diffusePlane()).
+  Plane3 ambientPlane() const;
+  Plane3 diffusePlane() const;
+  Plane3 specularPlane() const;
+  Plane3 emissionPlane() const;
+  Plane<float> shininessPlane() const;
+
+  // Sizes every plane and clears it to the empty value; the per-pixel
+  // coefficient planes only with per_pixel_coefficients (a G-buffer filled
+  // by hand sets its coefficients there).
+  void allocate(int w, int h, bool with_gouraud, bool per_pixel_coefficients = true);
   // Sizes every plane as allocate does, but leaves the values unset (reused
   // memory as it was, fresh memory not even touched: the G-buffer pass,
   // which writes every plane at every pixel tile by tile in parallel, faults
   // it in where it writes). Returns true when the shape is new and every
   // plane whose empty value is zero (all but depth, visibility and
-  // view_depth) is fresh memory, all zero bits: the pass then need not write
-  // those zeros at empty pixels, and pages of them holding only empty
-  // pixels are never faulted in (they read as zeros).
-  bool reshape(int w, int h, bool with_gouraud);
+  // view_depth and material) is fresh memory, all zero bits: the pass then
+  // need not write those zeros at empty pixels, and pages of them holding
+  // only empty pixels are never faulted in (they read as zeros). The
+  // per-pixel coefficient planes are kept, made or freed as asked.
+  bool reshape(int w, int h, bool with_gouraud, bool per_pixel_coefficients);
 };
 
 }  // namespace tessera

@@ -42,6 +42,37 @@ def test_planes_are_views_based_on_the_frame(scene):
     assert not np.shares_memory(frame.channel("R"), frame.channel("G"))
 
 
+def test_material_plane_indexes_the_scenes_materials(scene):
+    # The default scene has no textures: the coefficient planes are the
+    # materials' own, expanded by the material plane.
+    frame = render(tessera.Renderer(2), scene)
+    g = frame.gbuffer
+    material, visibility = g["material"], g["visibility"]
+    assert material.dtype == np.uint32
+    empty = visibility == tessera.NO_PRIMITIVE  # none, in the room; see below
+    assert (~empty).any()
+    assert np.all(material[empty] == tessera.NO_MATERIAL)
+    assert np.all(g["kd.r"][empty] == 0) and np.all(g["shininess"][empty] == 0)
+    used = np.unique(material[~empty])
+    assert len(used) >= 2
+    for m in used:
+        mat = scene.materials[int(m)]
+        here = material == m
+        for k, channel in enumerate("rgb"):
+            assert np.all(g[f"kd.{channel}"][here] == np.float32(mat.diffuse[k])), (m, channel)
+            assert np.all(g[f"ka.{channel}"][here] == np.float32(mat.ambient[k])), (m, channel)
+        assert np.all(g["shininess"][here] == np.float32(mat.shininess)), m
+    # Expanded once per frame: the same memory on every access.
+    assert address(frame.gbuffer["ks.b"]) == address(g["ks.b"])
+    # Seen from outside, the room leaves background pixels.
+    outside = tessera.Renderer(2).render(scene, width=96, height=64, camera="default")
+    g = outside.gbuffer
+    empty = g["visibility"] == tessera.NO_PRIMITIVE
+    assert empty.any()
+    assert np.all(g["material"][empty] == tessera.NO_MATERIAL)
+    assert np.all(g["kd.r"][empty] == 0) and np.all(g["shininess"][empty] == 0)
+
+
 def test_views_are_read_only(scene):
     frame = render(tessera.Renderer(2), scene)
     with pytest.raises(ValueError):

@@ -122,12 +122,15 @@ void compareFrames(const tessera::Frame& lib, const RefFrame& ref, const Toleran
                show(get(gb.normal, i)) + " vs " + show(r.normal));
     if (!r.material_unsure) {
       const double f = tol.coefficient;  // relative, with an absolute floor of 1e-3
-      ka.add(relErr(get(gb.ka, i), r.k.ka, 1e-3), f, x, y, show(get(gb.ka, i)) + " vs " + show(r.k.ka));
-      kd.add(relErr(get(gb.kd, i), r.k.kd, 1e-3), f, x, y, show(get(gb.kd, i)) + " vs " + show(r.k.kd));
-      ks.add(relErr(get(gb.ks, i), r.k.ks, 1e-3), f, x, y, show(get(gb.ks, i)) + " vs " + show(r.k.ks));
-      ke.add(relErr(get(gb.ke, i), r.k.ke, 1e-3), f, x, y, show(get(gb.ke, i)) + " vs " + show(r.k.ke));
-      shininess.add(std::abs(gb.shininess[i] - r.k.shininess) / r.k.shininess, f, x, y,
-                    std::to_string(gb.shininess[i]) + " vs " + std::to_string(r.k.shininess));
+      // From the per-pixel planes or the material table, whichever the frame has.
+      const tessera::SurfaceCoefficients c = gb.coefficients(i);
+      const D3 cka(c.ka), ckd(c.kd), cks(c.ks), cke(c.ke);
+      ka.add(relErr(cka, r.k.ka, 1e-3), f, x, y, show(cka) + " vs " + show(r.k.ka));
+      kd.add(relErr(ckd, r.k.kd, 1e-3), f, x, y, show(ckd) + " vs " + show(r.k.kd));
+      ks.add(relErr(cks, r.k.ks, 1e-3), f, x, y, show(cks) + " vs " + show(r.k.ks));
+      ke.add(relErr(cke, r.k.ke, 1e-3), f, x, y, show(cke) + " vs " + show(r.k.ke));
+      shininess.add(std::abs(c.shininess - r.k.shininess) / r.k.shininess, f, x, y,
+                    std::to_string(c.shininess) + " vs " + std::to_string(r.k.shininess));
     }
   }
   const bool verbose = std::getenv("REFERENCE_VERBOSE") != nullptr;
