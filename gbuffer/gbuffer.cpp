@@ -12,18 +12,20 @@ void freeCoefficientPlanes(GBuffer& g) {
   g.shininess.clear();
 }
 
-// Plane k of the three at offset `first` floats into SurfaceCoefficients,
-// per pixel: the per-pixel plane's copy, or the table expanded by material.
+// One coefficient per pixel: a copy of its per-pixel plane where that is
+// whole (a G-buffer filled by hand may set only some), else the table
+// expanded by material (zero without a material plane).
 template <class Pick>
 Plane<float> expanded(const GBuffer& g, const Plane<float>* per_pixel, Pick pick) {
-  if (g.hasPerPixelCoefficients()) return *per_pixel;
-  Plane<float> out;
-  out.resizeUninitialized(g.pixelCount());
+  const size_t n = g.pixelCount();
+  if (per_pixel->size() == n) return *per_pixel;
+  Plane<float> out(n, 0.0f);
+  if (g.material.size() != n) return out;
   float* const dst = out.data();
   const uint32_t* const material = g.material.data();
-  const size_t n = g.pixelCount(), count = g.material_coefficients.size();
+  const size_t count = g.material_coefficients.size();
   for (size_t i = 0; i < n; ++i)
-    dst[i] = material[i] < count ? pick(g.material_coefficients[material[i]]) : 0.0f;
+    if (material[i] < count) dst[i] = pick(g.material_coefficients[material[i]]);
   return out;
 }
 

@@ -58,7 +58,7 @@ Status aovChannels(const std::filesystem::path& path, Aov aov, const GBuffer& gb
       break;
     case Aov::Albedo: {
       const Plane3* kd = &gb.kd;
-      if (!gb.hasPerPixelCoefficients()) {
+      if (gb.kd.x.size() != gb.pixelCount()) {
         if (albedo.x.size() != gb.pixelCount()) albedo = gb.diffusePlane();
         kd = &albedo;
       }

@@ -1,5 +1,6 @@
 #include "deferred_passes.h"
 
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -44,11 +45,7 @@ Expected<DeferredPasses> DeferredPasses::create() {
   p.g_.world_to_clip = glGetUniformLocation(gp, "u_world_to_clip");
   p.g_.eye = glGetUniformLocation(gp, "u_eye");
   p.g_.forward = glGetUniformLocation(gp, "u_forward");
-  p.g_.ka = glGetUniformLocation(gp, "u_ka");
-  p.g_.kd = glGetUniformLocation(gp, "u_kd");
-  p.g_.ks = glGetUniformLocation(gp, "u_ks");
-  p.g_.ke = glGetUniformLocation(gp, "u_ke");
-  p.g_.shininess = glGetUniformLocation(gp, "u_shininess");
+  p.g_.material = glGetUniformLocation(gp, "u_material");
   p.l_.ambient = glGetUniformLocation(lp, "u_ambient");
   p.l_.eye = glGetUniformLocation(lp, "u_eye");
   p.l_.forward = glGetUniformLocation(lp, "u_forward");
@@ -89,8 +86,8 @@ void DeferredPasses::gbufferPass(const GpuScene& scene, const FrameCamera& camer
   const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   const GLuint no_primitive[4] = {0xFFFFFFFFu, 0, 0, 0};
   glClearNamedFramebufferfv(fbo, GL_COLOR, 0, position_empty);
-  for (int i = 1; i < 5; ++i) glClearNamedFramebufferfv(fbo, GL_COLOR, i, zero);
-  glClearNamedFramebufferuiv(fbo, GL_COLOR, 5, no_primitive);
+  glClearNamedFramebufferfv(fbo, GL_COLOR, 1, zero);
+  glClearNamedFramebufferuiv(fbo, GL_COLOR, 2, no_primitive);
   const float far_depth = 0.0f;
   glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &far_depth);
 
@@ -112,18 +109,15 @@ void DeferredPasses::gbufferPass(const GpuScene& scene, const FrameCamera& camer
     // one that was counter-clockwise in object space (docs/shading-model.md 4).
     glFrontFace(b.mirrored ? GL_CW : GL_CCW);
     glUniform1i(g_.instance_base, GLint(b.first_instance));
-    glUniform3fv(g_.ka, 1, glm::value_ptr(b.ka));
-    glUniform3fv(g_.kd, 1, glm::value_ptr(b.kd));
-    glUniform3fv(g_.ks, 1, glm::value_ptr(b.ks));
-    glUniform3fv(g_.ke, 1, glm::value_ptr(b.ke));
-    glUniform1f(g_.shininess, b.shininess);
+    glUniform1ui(g_.material, GLuint(b.material));
     glBindVertexArray(mesh.vertex_array);
     glDrawElementsInstanced(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr,
                             GLsizei(b.instance_count));
   }
 }
 
-void DeferredPasses::lightingPass(const FrameCamera& camera, const FrameTargets& targets) {
+void DeferredPasses::lightingPass(const GpuScene& scene, const FrameCamera& camera,
+                                  const FrameTargets& targets) {
   glBindFramebuffer(GL_FRAMEBUFFER, targets.beautyFramebuffer());
   glViewport(0, 0, targets.width(), targets.height());
   glDisable(GL_DEPTH_TEST);
@@ -131,6 +125,7 @@ void DeferredPasses::lightingPass(const FrameCamera& camera, const FrameTargets&
   glUseProgram(lighting_program_);
   for (int i = 0; i < kGBufferColourTargets; ++i) glBindTextureUnit(GLuint(i), targets.colourTexture(i));
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, light_buffer_);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, scene.materialBuffer());
   glUniform3fv(l_.ambient, 1, glm::value_ptr(ambient_));
   glUniform3fv(l_.eye, 1, glm::value_ptr(camera.eye));
   glUniform3fv(l_.forward, 1, glm::value_ptr(camera.forward));
@@ -167,27 +162,41 @@ Status DeferredPasses::readBeauty(const FrameTargets& targets, RgbaImage& image)
 
 namespace tessera::llvmpipe {
 
-Status DeferredPasses::readGBufferAovs(const FrameTargets& targets, GBuffer& gb) {
+Status DeferredPasses::readGBufferAovs(const GpuScene& scene, const FrameTargets& targets,
+                                       GBuffer& gb) {
   const int w = targets.width(), h = targets.height();
   const size_t n = size_t(w) * size_t(h);
   gb.width = w;
   gb.height = h;
   readback_.resize(n * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  // Target 0: position + view depth, 1: normal + shininess, 3: kd + ke.g.
-  for (int target : {0, 1, 3}) {
+  // Target 2: visibility (where the material is kNoMaterial).
+  std::vector<uint32_t> visibility(n);
+  glGetTextureImage(targets.colourTexture(2), 0, GL_RED_INTEGER, GL_UNSIGNED_INT,
+                    GLsizei(n * sizeof(uint32_t)), visibility.data());
+  if (Status s = glStatus("reading the visibility back"); !s) return s;
+  gb.visibility.assign(n, kNoPrimitive);
+  gb.material.assign(n, kNoMaterial);
+  gb.material_coefficients = scene.materials();
+  // Target 0: position + view depth, 1: normal + material.
+  for (int target : {0, 1}) {
     glGetTextureImage(targets.colourTexture(target), 0, GL_RGBA, GL_FLOAT,
                       GLsizei(readback_.size() * sizeof(float)), readback_.data());
     if (Status s = glStatus("reading the G-buffer back"); !s) return s;
-    Plane3& p = target == 0 ? gb.position : target == 1 ? gb.normal : gb.kd;
+    Plane3& p = target == 0 ? gb.position : gb.normal;
     p.resize(n, 0.0f);
     if (target == 0) gb.view_depth.assign(n, 0.0f);
     for (int y = 0; y < h; ++y) {
-      const float* src = &readback_[size_t(h - 1 - y) * size_t(w) * 4];
+      const size_t gl_row = size_t(h - 1 - y) * size_t(w);
+      const float* src = &readback_[gl_row * 4];
       for (int x = 0; x < w; ++x) {
         const size_t i = size_t(y) * size_t(w) + size_t(x);
         p.set(i, Vec3(src[4 * x], src[4 * x + 1], src[4 * x + 2]));
         if (target == 0) gb.view_depth[i] = src[4 * x + 3];
+        if (target == 1) {
+          gb.visibility[i] = visibility[gl_row + size_t(x)];
+          if (isCovered(gb.visibility[i])) std::memcpy(&gb.material[i], &src[4 * x + 3], 4);
+        }
       }
     }
   }

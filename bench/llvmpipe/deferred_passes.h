@@ -34,19 +34,20 @@ class DeferredPasses {
   // Clears the G-buffer and draws every batch: reversed Z as Tessera's
   // (glClipControl zero-to-one, depth test GREATER, cleared to 0).
   void gbufferPass(const GpuScene& scene, const FrameCamera& camera, const FrameTargets& targets);
-  void lightingPass(const FrameCamera& camera, const FrameTargets& targets);
+  void lightingPass(const GpuScene& scene, const FrameCamera& camera, const FrameTargets& targets);
   // The beauty as Tessera's RgbaImage: row 0 at the top (GL's is at the
   // bottom), A = 1 where covered, 0 with RGB 0 on the background.
   Status readBeauty(const FrameTargets& targets, RgbaImage& image);
   // The G-buffer planes the EXR's AOVs hold (view depth, position, normal,
-  // kd), read back from the targets into Tessera's GBuffer, row 0 at the top:
-  // to compare them with Tessera's own (tessera render --aov).
-  Status readGBufferAovs(const FrameTargets& targets, GBuffer& gbuffer);
+  // and kd by way of the material), read back from the targets into
+  // Tessera's GBuffer, row 0 at the top: to compare them with Tessera's own
+  // (tessera render --aov).
+  Status readGBufferAovs(const GpuScene& scene, const FrameTargets& targets, GBuffer& gbuffer);
 
  private:
   struct GBufferUniforms {
     GLint instance_base = -1, world_to_clip = -1, eye = -1, forward = -1;
-    GLint ka = -1, kd = -1, ks = -1, ke = -1, shininess = -1;
+    GLint material = -1;
   };
   struct LightingUniforms {
     GLint ambient = -1, eye = -1, forward = -1, orthographic = -1, light_count = -1;

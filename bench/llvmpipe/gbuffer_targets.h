@@ -1,15 +1,12 @@
-// The frame's render targets: the G-buffer (88 bytes per pixel, as
-// Tessera's GBuffer) in one framebuffer object, and the lit beauty in
-// another.
+// The frame's render targets: the G-buffer (40 bytes per pixel, as
+// Tessera's GBuffer of an untextured frame) in one framebuffer object, and
+// the lit beauty in another.
 //
 //   target                   format                bytes  Tessera's planes
 //   depth                    DEPTH_COMPONENT32F    4      depth (reversed Z)
 //   0 position_view_depth    RGBA32F               16     position, view_depth
-//   1 normal_shininess       RGBA32F               16     normal, shininess
-//   2 ka_ke_r                RGBA32F               16     ka, ke.r
-//   3 kd_ke_g                RGBA32F               16     kd, ke.g
-//   4 ks_ke_b                RGBA32F               16     ks, ke.b
-//   5 visibility             R32UI                 4      visibility
+//   1 normal_material        RGBA32F               16     normal, material (its bits)
+//   2 visibility             R32UI                 4      visibility
 //   beauty                   RGBA32F                      the Phong image
 #pragma once
 
@@ -21,7 +18,7 @@
 
 namespace tessera::llvmpipe {
 
-inline constexpr int kGBufferColourTargets = 6;
+inline constexpr int kGBufferColourTargets = 3;
 
 class FrameTargets {
  public:

@@ -8,16 +8,11 @@
 namespace tessera::llvmpipe {
 namespace {
 
-struct Coefficients {
-  Vec3 ka, kd, ks, ke;
-  float shininess;
-};
-
 // gbuffer/surface_coefficients.h's mapping without textures or vertex colours.
-Coefficients untexturedCoefficients(const Material& m) {
+SurfaceCoefficients untexturedCoefficients(const Material& m) {
   const PhongCoefficients c = mapMetallicRoughness(Vec3(m.base_color), m.metallic, m.roughness);
   const uint8_t fixed = m.phong_fixed;
-  Coefficients out;
+  SurfaceCoefficients out;
   out.ka = (fixed & kPhongAmbient) ? m.ambient : c.ka;
   out.kd = (fixed & kPhongDiffuse) ? m.diffuse : c.kd;
   out.ks = (fixed & kPhongSpecular) ? m.specular : c.ks;
@@ -31,7 +26,9 @@ Coefficients untexturedCoefficients(const Material& m) {
 GpuScene& GpuScene::operator=(GpuScene&& o) noexcept {
   std::swap(meshes_, o.meshes_);
   std::swap(batches_, o.batches_);
+  std::swap(materials_, o.materials_);
   std::swap(instance_buffer_, o.instance_buffer_);
+  std::swap(material_buffer_, o.material_buffer_);
   std::swap(triangles_, o.triangles_);
   std::swap(bytes_, o.bytes_);
   return *this;
@@ -39,6 +36,7 @@ GpuScene& GpuScene::operator=(GpuScene&& o) noexcept {
 
 GpuScene::~GpuScene() {
   if (instance_buffer_) glDeleteBuffers(1, &instance_buffer_);
+  if (material_buffer_) glDeleteBuffers(1, &material_buffer_);
   for (GpuMesh& m : meshes_) {
     glDeleteVertexArrays(1, &m.vertex_array);
     glDeleteBuffers(1, &m.vertex_buffer);
@@ -122,15 +120,15 @@ Expected<GpuScene> GpuScene::upload(const Scene& scene, std::vector<std::string>
   gpu.triangles_ = triangles;
   std::vector<GpuInstance> instances;
   for (size_t b = 0; b < keys.size(); ++b) {
-    const Material& material = scene.materials[scene.meshes[keys[b].mesh].material];
-    const Coefficients c = untexturedCoefficients(material);
+    const uint32_t m = scene.meshes[keys[b].mesh].material;
+    const Material& material = scene.materials[m];
     GpuBatch batch;
     batch.mesh = keys[b].mesh;
     batch.mirrored = keys[b].mirrored;
     batch.first_instance = uint32_t(instances.size());
     batch.instance_count = uint32_t(batch_instances[b].size());
     batch.double_sided = material.double_sided;
-    batch.ka = c.ka, batch.kd = c.kd, batch.ks = c.ks, batch.ke = c.ke, batch.shininess = c.shininess;
+    batch.material = m;
     instances.insert(instances.end(), batch_instances[b].begin(), batch_instances[b].end());
     gpu.batches_.push_back(batch);
   }
@@ -142,6 +140,22 @@ Expected<GpuScene> GpuScene::upload(const Scene& scene, std::vector<std::string>
   glNamedBufferStorage(gpu.instance_buffer_, GLsizeiptr(bytes ? bytes : sizeof(GpuInstance)),
                        bytes ? static_cast<const void*>(instances.data()) : &kNone, 0);
   gpu.bytes_ += bytes;
+  std::vector<GpuMaterial> materials;
+  for (const Material& material : scene.materials) {
+    const SurfaceCoefficients c = untexturedCoefficients(material);
+    gpu.materials_.push_back(c);
+    materials.push_back(GpuMaterial{{c.ka.x, c.ka.y, c.ka.z, c.ke.x},
+                                    {c.kd.x, c.kd.y, c.kd.z, c.ke.y},
+                                    {c.ks.x, c.ks.y, c.ks.z, c.ke.z},
+                                    {c.shininess, 0.0f, 0.0f, 0.0f}});
+  }
+  static_assert(sizeof(GpuMaterial) == 64, "shaders.h's Material is four vec4");
+  glCreateBuffers(1, &gpu.material_buffer_);
+  static const GpuMaterial kNoMaterials{};
+  glNamedBufferStorage(gpu.material_buffer_,
+                       GLsizeiptr(materials.empty() ? sizeof(GpuMaterial)
+                                                    : materials.size() * sizeof(GpuMaterial)),
+                       materials.empty() ? static_cast<const void*>(&kNoMaterials) : materials.data(), 0);
   if (Status s = glStatus("uploading the instances"); !s) return s.error();
   if (textured) warnings.push_back("textures are not sampled: their materials' constants are drawn");
   if (coloured) warnings.push_back("vertex colours are not drawn");

@@ -2,11 +2,13 @@
 // interleaved, 24 bytes a vertex, plus 32-bit indices) and every
 // instance's matrices in a shader storage buffer (GpuInstance, 144 bytes),
 // drawn as one instanced draw per batch: the instances of one mesh (so of
-// one material) with the same handedness, the material's Phong
-// coefficients as uniforms. The coefficients are the untextured
-// material's, as Tessera's resolve computes them (the extras.phong fields,
-// else the metallic-roughness mapping); textures, vertex colours and
-// animation are not drawn, and a scene that has them is warned about.
+// one material) with the same handedness, the material's index as a
+// uniform. The materials' Phong coefficients are a shader storage buffer
+// (GpuMaterial, as Tessera's GBuffer::material_coefficients) that the
+// lighting pass indexes. They are the untextured material's, as Tessera's
+// resolve computes them (the extras.phong fields, else the
+// metallic-roughness mapping); textures, vertex colours and animation are
+// not drawn, and a scene that has them is warned about.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +18,7 @@
 #include <GL/glcorearb.h>
 
 #include <tessera/error.h>
+#include <tessera/gbuffer.h>
 #include <tessera/scene.h>
 
 namespace tessera::llvmpipe {
@@ -38,8 +41,12 @@ struct GpuBatch {
   uint32_t first_instance = 0, instance_count = 0;
   bool mirrored = false;      // negative determinant: the winding is reversed
   bool double_sided = false;  // false: back faces culled
-  Vec3 ka{0.0f}, kd{0.0f}, ks{0.0f}, ke{0.0f};
-  float shininess = 1.0f;
+  uint32_t material = 0;      // the scene's material index
+};
+
+// One material's coefficients, as the lighting shader reads them (shaders.h).
+struct GpuMaterial {
+  float ka_ke_r[4], kd_ke_g[4], ks_ke_b[4], shininess[4];
 };
 
 class GpuScene {
@@ -57,13 +64,17 @@ class GpuScene {
   const std::vector<GpuMesh>& meshes() const { return meshes_; }
   const std::vector<GpuBatch>& batches() const { return batches_; }
   GLuint instanceBuffer() const { return instance_buffer_; }
+  GLuint materialBuffer() const { return material_buffer_; }
+  // Per scene material, what the material buffer holds.
+  const std::vector<SurfaceCoefficients>& materials() const { return materials_; }
   uint64_t triangles() const { return triangles_; }
   uint64_t bytes() const { return bytes_; }  // vertex and index data uploaded
 
  private:
   std::vector<GpuMesh> meshes_;
   std::vector<GpuBatch> batches_;
-  GLuint instance_buffer_ = 0;
+  std::vector<SurfaceCoefficients> materials_;
+  GLuint instance_buffer_ = 0, material_buffer_ = 0;
   uint64_t triangles_ = 0, bytes_ = 0;
 };
 

@@ -230,7 +230,7 @@ int run(const Options& o) {
   glFinish();
   t.first_gbuffer = msSince(t0);
   t0 = Clock::now();
-  passes->lightingPass(frame_camera, *targets);
+  passes->lightingPass(*gpu, frame_camera, *targets);
   glFinish();
   t.first_lighting = msSince(t0);
 
@@ -241,7 +241,7 @@ int run(const Options& o) {
     glFinish();
     gbuffer_ms.push_back(msSince(t0));
     t0 = Clock::now();
-    passes->lightingPass(frame_camera, *targets);
+    passes->lightingPass(*gpu, frame_camera, *targets);
     glFinish();
     lighting_ms.push_back(msSince(t0));
   }
@@ -256,7 +256,7 @@ int run(const Options& o) {
 
   GBuffer gbuffer;  // empty unless AOVs are asked for: R, G, B, A only, as tessera render's default
   if (!o.aovs.empty())
-    if (Status s = passes->readGBufferAovs(*targets, gbuffer); !s) return fail(s.error());
+    if (Status s = passes->readGBufferAovs(*gpu, *targets, gbuffer); !s) return fail(s.error());
 
   // Written as tessera render writes them: its default compression and PNG
   // encoding, on the frame's threads (it adds header attributes naming the

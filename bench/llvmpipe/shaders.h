@@ -2,13 +2,14 @@
 // Tessera's (docs/shading-model.md):
 //
 //   G-buffer pass   every instance drawn once (one instanced draw per mesh
-//                   and material) into six targets, 88 bytes per
-//                   pixel as Tessera's GBuffer: depth (reversed Z, float),
-//                   position + view depth, normal + shininess, ka + ke.r,
-//                   kd + ke.g, ks + ke.b (RGBA32F), visibility (R32UI)
+//                   and material) into three targets, 40 bytes per pixel
+//                   as Tessera's GBuffer of an untextured frame: depth
+//                   (reversed Z, float), position + view depth, normal +
+//                   material index (its bits) (RGBA32F), visibility (R32UI)
 //   lighting pass   a full-screen triangle reading the targets with
-//                   texelFetch, every light of an SSBO, the Phong sum
-//                   (seed ambient mode, Phong specular) into RGBA32F
+//                   texelFetch, the pixel's material from an SSBO of the
+//                   materials' coefficients, every light of an SSBO, the
+//                   Phong sum (seed ambient mode, Phong specular) into RGBA32F
 #pragma once
 
 namespace tessera::llvmpipe {
@@ -46,14 +47,10 @@ in vec3 v_normal;
 flat in uint v_primitive_base;
 uniform vec3 u_eye;
 uniform vec3 u_forward;
-uniform vec3 u_ka, u_kd, u_ks, u_ke;
-uniform float u_shininess;
+uniform uint u_material;
 layout(location = 0) out vec4 o_position_view_depth;
-layout(location = 1) out vec4 o_normal_shininess;
-layout(location = 2) out vec4 o_ka_ke_r;
-layout(location = 3) out vec4 o_kd_ke_g;
-layout(location = 4) out vec4 o_ks_ke_b;
-layout(location = 5) out uint o_visibility;
+layout(location = 1) out vec4 o_normal_material;
+layout(location = 2) out uint o_visibility;
 void main() {
   // The interpolated normal, renormalized; the face normal where opposite
   // vertex normals cancel (cross of the screen derivatives points at the
@@ -72,10 +69,7 @@ void main() {
     visibility |= 0x80000000u;
   }
   o_position_view_depth = vec4(v_world, dot(v_world - u_eye, u_forward));
-  o_normal_shininess = vec4(n, u_shininess);
-  o_ka_ke_r = vec4(u_ka, u_ke.r);
-  o_kd_ke_g = vec4(u_kd, u_ke.g);
-  o_ks_ke_b = vec4(u_ks, u_ke.b);
+  o_normal_material = vec4(n, uintBitsToFloat(u_material));
   o_visibility = visibility;
 }
 )glsl";
@@ -101,12 +95,15 @@ struct Light {
   vec4 attenuation_exponent;  // (a, b, c); spot exponent e
 };
 layout(std430, binding = 0) readonly buffer Lights { Light lights[]; };
+// One material, four vec4 (64 bytes), as gpu_scene.h's GpuMaterial.
+struct Material {
+  vec4 ka_ke_r, kd_ke_g, ks_ke_b;
+  vec4 shininess;  // x
+};
+layout(std430, binding = 2) readonly buffer Materials { Material materials[]; };
 layout(binding = 0) uniform sampler2D t_position_view_depth;
-layout(binding = 1) uniform sampler2D t_normal_shininess;
-layout(binding = 2) uniform sampler2D t_ka_ke_r;
-layout(binding = 3) uniform sampler2D t_kd_ke_g;
-layout(binding = 4) uniform sampler2D t_ks_ke_b;
-layout(binding = 5) uniform usampler2D t_visibility;
+layout(binding = 1) uniform sampler2D t_normal_material;
+layout(binding = 2) uniform usampler2D t_visibility;
 uniform vec3 u_ambient;  // La_scene + ambient lights + every light's La (seed mode)
 uniform vec3 u_eye;
 uniform vec3 u_forward;
@@ -127,12 +124,11 @@ void main() {
     return;
   }
   vec4 pv = texelFetch(t_position_view_depth, pixel, 0);
-  vec4 ns = texelFetch(t_normal_shininess, pixel, 0);
-  vec4 a = texelFetch(t_ka_ke_r, pixel, 0);
-  vec4 d = texelFetch(t_kd_ke_g, pixel, 0);
-  vec4 s = texelFetch(t_ks_ke_b, pixel, 0);
-  vec3 p = pv.xyz, n = ns.xyz;
-  float alpha = ns.w;
+  vec4 nm = texelFetch(t_normal_material, pixel, 0);
+  Material m = materials[floatBitsToUint(nm.w)];
+  vec4 a = m.ka_ke_r, d = m.kd_ke_g, s = m.ks_ke_b;
+  vec3 p = pv.xyz, n = nm.xyz;
+  float alpha = m.shininess.x;
   vec3 ka = a.xyz, kd = d.xyz, ks = s.xyz, ke = vec3(a.w, d.w, s.w);
   vec3 v = u_orthographic ? -u_forward : normalize(u_eye - p);
 

@@ -114,9 +114,10 @@ struct GBuffer {
     return m < material_coefficients.size() ? material_coefficients[m] : SurfaceCoefficients{};
   }
 
-  // One coefficient per pixel as a plane of its own (copied from the plane,
-  // or expanded from the material table), zero where empty: for readers
-  // that want a plane either way (the albedo AOV is diffusePlane()).
+  // One coefficient per pixel as a plane of its own (copied from its
+  // per-pixel plane where that has every pixel, else expanded from the
+  // material table), zero where empty: for readers that want a plane either
+  // way (the albedo AOV is diffusePlane()).
   Plane3 ambientPlane() const;
   Plane3 diffusePlane() const;
   Plane3 specularPlane() const;
