@@ -73,7 +73,11 @@ bool encodeStrip(const PngJob& job, int y0, int y1, bool last, DeflatedStrip& ou
                  std::string& error) {
   const std::size_t rb = job.row_bytes;
   const std::size_t rows = std::size_t(y1 - y0);
-  std::vector<unsigned char> raw(2 * rb), filtered(rows * (rb + 1));
+  // The thread's buffers, kept from strip to strip (every byte is written
+  // before it is read): new zero-filled ones per strip were fresh memory.
+  thread_local std::vector<unsigned char> raw, filtered;
+  raw.resize(2 * rb);
+  filtered.resize(rows * (rb + 1));
   unsigned char* previous = raw.data();
   unsigned char* current = raw.data() + rb;
   if (y0 > 0) encodeRow(job, y0 - 1, previous);

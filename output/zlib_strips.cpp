@@ -3,23 +3,74 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <memory>
 
 namespace tessera {
+namespace {
+
+// The calling thread's deflate state and output room, kept from strip to
+// strip: a fresh z_stream (some 270 KiB of window and hash tables) and a
+// zero-filled output buffer per strip were new memory to fault in and clear
+// 24 times a 1080p PNG. deflateReset gives the same bytes as a new stream.
+class Deflater {
+ public:
+  ~Deflater() {
+    if (ready_) deflateEnd(&z_);
+  }
+  // The stream, reset, for `level` and `strategy`; null when zlib cannot
+  // start one (out of memory).
+  z_stream* start(int level, int strategy) {
+    if (ready_ && (level != level_ || strategy != strategy_)) {
+      deflateEnd(&z_);
+      ready_ = false;
+    }
+    if (!ready_) {
+      z_ = z_stream{};
+      // Raw deflate (negative window bits): the zlib header and trailer are
+      // the whole stream's, written once around the strips.
+      if (deflateInit2(&z_, level, Z_DEFLATED, -15, 8, strategy) != Z_OK) return nullptr;
+      ready_ = true;
+      level_ = level;
+      strategy_ = strategy;
+    } else if (deflateReset(&z_) != Z_OK) {
+      return nullptr;
+    }
+    return &z_;
+  }
+  // At least `bytes` of output room, not cleared.
+  unsigned char* room(std::size_t bytes) {
+    if (capacity_ < bytes) {
+      room_.reset(new unsigned char[bytes]);
+      capacity_ = bytes;
+    }
+    return room_.get();
+  }
+
+ private:
+  z_stream z_{};
+  bool ready_ = false;
+  int level_ = 0, strategy_ = 0;
+  std::unique_ptr<unsigned char[]> room_;
+  std::size_t capacity_ = 0;
+};
+
+}  // namespace
 
 bool deflateStrip(const unsigned char* data, std::size_t size, int level, int strategy,
                   bool last, DeflatedStrip& out, std::string& error) {
-  z_stream z{};
-  // Raw deflate (negative window bits): the zlib header and trailer are the
-  // whole stream's, written once around the strips.
-  if (deflateInit2(&z, level, Z_DEFLATED, -15, 8, strategy) != Z_OK) {
+  thread_local Deflater deflater;
+  z_stream* const stream = deflater.start(level, strategy);
+  if (stream == nullptr) {
     error = "zlib: cannot start deflate";
     return false;
   }
+  z_stream& z = *stream;
   out.input_size = size;
   out.adler = adler32(1L, nullptr, 0);
-  out.bytes.resize(deflateBound(&z, uLong(size)) + 16);
-  z.next_out = out.bytes.data();
-  z.avail_out = uInt(out.bytes.size());
+  const std::size_t room = deflateBound(&z, uLong(size)) + 16;
+  unsigned char* const buffer = deflater.room(room);
+  z.next_out = buffer;
+  z.avail_out = uInt(room);
   // zlib counts in uInt: feed at most 1 GiB at a time.
   constexpr std::size_t kPiece = std::size_t{1} << 30;
   std::size_t done = 0;
@@ -34,8 +85,7 @@ bool deflateStrip(const unsigned char* data, std::size_t size, int level, int st
     rc = deflate(&z, end ? (last ? Z_FINISH : Z_SYNC_FLUSH) : Z_NO_FLUSH);
   } while (done < size && rc == Z_OK);
   const bool good = last ? rc == Z_STREAM_END : rc == Z_OK && z.avail_in == 0;
-  out.bytes.resize(out.bytes.size() - z.avail_out);
-  deflateEnd(&z);
+  out.bytes.assign(buffer, buffer + (room - z.avail_out));
   if (!good) error = "zlib: deflate failed";
   return good;
 }
