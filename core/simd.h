@@ -82,6 +82,7 @@ struct Scalar {
     return bits ? base[index] : 0.0f;
   }
   static F maskZero(uint32_t bits, F v) { return bits ? v : 0.0f; }  // v where set, else 0
+  static M ltU(I a, I b) { return uint32_t(a) < uint32_t(b); }  // unsigned a < b
   static M eqI(I a, I b) { return a == b; }
   static I selectI(M m, I t, I f) { return m ? t : f; }
   static I sllv(I a, I count) { return int32_t(uint32_t(a) << count); }  // count in [0, 31]
@@ -164,6 +165,10 @@ struct Avx2 {
                                     _mm256_castsi256_ps(laneMask(bits)), 4);
   }
   static F maskZero(uint32_t bits, F v) { return _mm256_and_ps(v, _mm256_castsi256_ps(laneMask(bits))); }
+  static M ltU(I a, I b) {  // AVX2 compares signed only: flip the sign bits
+    const I s = _mm256_set1_epi32(INT32_MIN);
+    return _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_xor_si256(b, s), _mm256_xor_si256(a, s)));
+  }
   static M eqI(I a, I b) { return _mm256_castsi256_ps(_mm256_cmpeq_epi32(a, b)); }
   static I selectI(M m, I t, I f) { return _mm256_blendv_epi8(f, t, _mm256_castps_si256(m)); }
   static I sllv(I a, I count) { return _mm256_sllv_epi32(a, count); }
@@ -249,6 +254,7 @@ struct Avx512 {
     return _mm512_mask_i32gather_ps(_mm512_setzero_ps(), __mmask16(bits), index, base, 4);
   }
   static F maskZero(uint32_t bits, F v) { return _mm512_maskz_mov_ps(__mmask16(bits), v); }
+  static M ltU(I a, I b) { return _mm512_cmplt_epu32_mask(a, b); }
   static M eqI(I a, I b) { return _mm512_cmpeq_epi32_mask(a, b); }
   static I selectI(M m, I t, I f) { return _mm512_mask_blend_epi32(m, f, t); }
   static I sllv(I a, I count) { return _mm512_sllv_epi32(a, count); }

@@ -58,6 +58,7 @@ void GBuffer::allocate(int w, int h, bool with_gouraud, bool per_pixel_coefficie
   position.resize(n, 0.0f);
   normal.resize(n, 0.0f);
   material.assign(n, kNoMaterial);
+  material_coefficients.clear();
   if (per_pixel_coefficients) {
     ka.resize(n, 0.0f);
     kd.resize(n, 0.0f);

@@ -43,7 +43,7 @@ void writePixel(RgbaImage& out, size_t p, const Vec3& c) {
 // The shading step walks the image in bands of this many rows: each
 // plane's band (30 KB at 1080p) is touched front to back, then the band's
 // part of every tile in the row of tiles is shaded with the tile's list.
-// The planes' bands (9 of them, or 20 with per-pixel coefficients: up to
+// The planes' bands (8 of them, or 20 with per-pixel coefficients: up to
 // 600 KB) stay in L2 until their tiles read them.
 constexpr int kBandRows = 4;
 

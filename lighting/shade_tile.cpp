@@ -45,6 +45,7 @@ TilePlanes tilePlanes(const GBuffer& gb) {
   }
   t.material = gb.material.data();
   t.table = reinterpret_cast<const float*>(gb.material_coefficients.data());
+  t.table_size = uint32_t(gb.material_coefficients.size());
   return t;
 }
 

@@ -105,11 +105,12 @@ void composeTile(KernelIsa isa, const float ambient[3], const TileMaterial& m,
 
 // The G-buffer planes the span functions read, indexed by image pixel. The
 // coefficients come from the per-pixel planes where shininess is not null,
-// else from the material table: material[p] indexes `table`,
-// kCoefficientFloats floats per material in SurfaceCoefficients' order
-// (GBuffer::material_coefficients). A vector whose covered pixels share a
-// material (nearly all) reads it with one broadcast per coefficient, the
-// others with a gather.
+// else from the material table: material[p] indexes `table`, table_size
+// materials of kCoefficientFloats floats in SurfaceCoefficients' order
+// (GBuffer::material_coefficients); a material outside it has zero
+// coefficients, as GBuffer::coefficients gives. A vector whose covered
+// pixels share a material (nearly all) reads it with one broadcast per
+// coefficient, the others with a masked gather.
 struct TilePlanes {
   const uint32_t* visibility;
   const float* position[3];
@@ -121,6 +122,7 @@ struct TilePlanes {
   const float* ke[3];
   const uint32_t* material;
   const float* table;
+  uint32_t table_size;
 };
 TilePlanes tilePlanes(const GBuffer& gb);
 

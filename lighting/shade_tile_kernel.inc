@@ -282,6 +282,7 @@ void storeOut(float* p, typename W::F v) {
 // covered lanes' materials, and whether they are all one (then broadcast).
 struct VectorMaterials {
   typename V::I offsets;  // material * kCoefficientFloats, per lane
+  uint32_t in_table;      // the covered lanes whose material is in the table
   const float* uniform;   // the shared material's coefficients, or null
 };
 inline VectorMaterials vectorMaterials(const TilePlanes& planes, size_t p, uint32_t covered) {
@@ -289,14 +290,16 @@ inline VectorMaterials vectorMaterials(const TilePlanes& planes, size_t p, uint3
   const typename V::I ids = V::loadMaskedI(planes.material + p, covered);
   const uint32_t first = planes.material[p + size_t(__builtin_ctz(covered))];
   m.offsets = V::mulI(ids, V::set1I(kCoefficientFloats));
-  const bool same = (V::maskBits(V::eqI(ids, V::set1I(int32_t(first)))) & covered) == covered;
+  m.in_table = covered & V::maskBits(V::ltU(ids, V::set1I(int32_t(planes.table_size))));
+  const bool same = first < planes.table_size &&
+                    (V::maskBits(V::eqI(ids, V::set1I(int32_t(first)))) & covered) == covered;
   m.uniform = same ? planes.table + size_t(first) * kCoefficientFloats : nullptr;
   return m;
 }
-// Coefficient k (SurfaceCoefficients' float order) of the lanes of `covered`.
-inline typename V::F tableCoefficient(const TilePlanes& planes, const VectorMaterials& m, int k,
-                                      uint32_t covered) {
-  return m.uniform ? V::set1(m.uniform[k]) : V::gatherMasked(planes.table + k, m.offsets, covered);
+// Coefficient k (SurfaceCoefficients' float order) of the covered lanes;
+// zero in those whose material is outside the table (nothing is read there).
+inline typename V::F tableCoefficient(const TilePlanes& planes, const VectorMaterials& m, int k) {
+  return m.uniform ? V::set1(m.uniform[k]) : V::gatherMasked(planes.table + k, m.offsets, m.in_table);
 }
 
 int gatherSpan(const TilePlanes& planes, const SpanRect& rect, float alpha_scale,
@@ -323,7 +326,7 @@ int gatherSpan(const TilePlanes& planes, const SpanRect& rect, float alpha_scale
       const F shininess =
           planes.shininess ? V::loadMasked(planes.shininess + p, bits)
                            : V::maskZero(bits, tableCoefficient(planes, vectorMaterials(planes, p, bits),
-                                                                12, bits));
+                                                                12));
       V::store(in.alpha + slot, scale * shininess);
       slot += V::kWidth;
       pixels += __builtin_popcount(bits);
@@ -378,10 +381,10 @@ void composeSpan(const float* ambient, const TilePlanes& planes, const TileVecto
           ks = V::loadMasked(planes.ks[ch] + p, v.covered);
           ke = V::loadMasked(planes.ke[ch] + p, v.covered);
         } else {  // the lanes outside v.covered are not stored
-          ka = tableCoefficient(planes, m, ch, v.covered);
-          kd = tableCoefficient(planes, m, 3 + ch, v.covered);
-          ks = tableCoefficient(planes, m, 6 + ch, v.covered);
-          ke = tableCoefficient(planes, m, 9 + ch, v.covered);
+          ka = tableCoefficient(planes, m, ch);
+          kd = tableCoefficient(planes, m, 3 + ch);
+          ks = tableCoefficient(planes, m, 6 + ch);
+          ke = tableCoefficient(planes, m, 9 + ch);
         }
         value[ch] = V::fma(ks, V::load(s[ch] + k),
                            V::fma(kd, V::load(d[ch] + k), V::fma(ka, la[ch] + V::load(a[ch] + k), ke)));

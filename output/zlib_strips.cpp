@@ -33,6 +33,8 @@ class Deflater {
       level_ = level;
       strategy_ = strategy;
     } else if (deflateReset(&z_) != Z_OK) {
+      deflateEnd(&z_);  // the next strip starts a new stream
+      ready_ = false;
       return nullptr;
     }
     return &z_;

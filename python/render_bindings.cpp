@@ -90,14 +90,16 @@ struct CoefficientPlanes {
   const tessera::Plane3 *ka, *kd, *ks, *ke;
   const tessera::Plane<float>* shininess;
 };
-struct ExpandedCoefficients {
-  tessera::Plane3 ka, kd, ks, ke;
+struct ExpandedCoefficients {  // kd apart (FrameHolder::diffusePlane)
+  tessera::Plane3 ka, ks, ke;
   tessera::Plane<float> shininess;
 };
 
 struct FrameHolder {
   std::shared_ptr<tessera::Frame> frame;
-  std::shared_ptr<ExpandedCoefficients> expanded;  // see coefficientPlanes
+  // See coefficientPlanes and diffusePlane; set only with the GIL held.
+  std::shared_ptr<ExpandedCoefficients> expanded;
+  std::shared_ptr<tessera::Plane3> expanded_kd;
   std::vector<Aov> aovs;  // asked for at render time: write_exr's default
   std::string scene_path;
   std::string settings_text;  // the EXR header's tessera/settings, as the CLI writes it
@@ -121,21 +123,41 @@ struct FrameHolder {
   bool hasLightCount() const {
     return frame->light_count.size() == frame->gbuffer.pixelCount() && frame->gbuffer.pixelCount() > 0;
   }
-  // The planes stay as long as this holder (the Python Frame) does.
+  // The planes stay as long as this holder (the Python Frame) does. Called
+  // with the GIL held: the planes are expanded without it (another thread
+  // may do the same meanwhile), and the first result stored is kept, so a
+  // view handed out never loses its memory.
   CoefficientPlanes coefficientPlanes() {
     const tessera::GBuffer& g = frame->gbuffer;
     if (g.hasPerPixelCoefficients()) return {&g.ka, &g.kd, &g.ks, &g.ke, &g.shininess};
+    const tessera::Plane3* kd = &diffusePlane();
     if (!expanded) {
-      py::gil_scoped_release unlocked;
       auto e = std::make_shared<ExpandedCoefficients>();
-      e->ka = g.ambientPlane();
-      e->kd = g.diffusePlane();
-      e->ks = g.specularPlane();
-      e->ke = g.emissionPlane();
-      e->shininess = g.shininessPlane();
-      expanded = std::move(e);
+      {
+        py::gil_scoped_release unlocked;
+        e->ka = g.ambientPlane();
+        e->ks = g.specularPlane();
+        e->ke = g.emissionPlane();
+        e->shininess = g.shininessPlane();
+      }
+      if (!expanded) expanded = std::move(e);
     }
-    return {&expanded->ka, &expanded->kd, &expanded->ks, &expanded->ke, &expanded->shininess};
+    return {&expanded->ka, kd, &expanded->ks, &expanded->ke, &expanded->shininess};
+  }
+  // kd alone (the albedo AOV and channels, without the other 10 planes),
+  // expanded as above; coefficientPlanes' kd is this one.
+  const tessera::Plane3& diffusePlane() {
+    const tessera::GBuffer& g = frame->gbuffer;
+    if (g.hasPerPixelCoefficients()) return g.kd;
+    if (!expanded_kd) {
+      auto kd = std::make_shared<tessera::Plane3>();
+      {
+        py::gil_scoped_release unlocked;
+        *kd = g.diffusePlane();
+      }
+      if (!expanded_kd) expanded_kd = std::move(kd);
+    }
+    return *expanded_kd;
   }
 };
 
@@ -231,7 +253,7 @@ py::array aovArray(const py::object& self, const std::string& name) {
       });
     case Aov::Albedo:
       return cached(f, "aov:albedo", [&] {
-        const tessera::Plane3& kd = *f.coefficientPlanes().kd;
+        const tessera::Plane3& kd = f.diffusePlane();
         return interleave({kd.x.data(), kd.y.data(), kd.z.data()}, h, w);
       });
   }
@@ -569,7 +591,7 @@ void bindRender(py::module_& m) {
         const tessera::RgbaImage& img = f.image(variant);
         std::string known;
         const bool albedo = name.rfind("albedo.", 0) == 0;
-        for (const Channel& ch : channels(f, img, albedo ? f.coefficientPlanes().kd : nullptr)) {
+        for (const Channel& ch : channels(f, img, albedo ? &f.diffusePlane() : nullptr)) {
           if (name == ch.name) return planeView(self, ch.data, f.height(), f.width());
           known += (known.empty() ? "" : ", ") + std::string(ch.name);
         }

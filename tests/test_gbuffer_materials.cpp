@@ -16,6 +16,7 @@
 #include <tessera/renderer.h>
 
 #include "core/isa.h"
+#include "frame_equality.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
 #include "lighting/lighting_pass.h"
@@ -32,9 +33,6 @@ bool sameBits(const Vec3& a, const Vec3& b) {
 bool sameCoefficients(const SurfaceCoefficients& a, const SurfaceCoefficients& b) {
   return sameBits(a.ka, b.ka) && sameBits(a.kd, b.kd) && sameBits(a.ks, b.ks) &&
          sameBits(a.ke, b.ke) && sameBits(a.shininess, b.shininess);
-}
-bool samePlane(const Plane<float>& a, const Plane<float>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * 4) == 0);
 }
 
 // One scene (four materials, one double-sided: boxes whose edges put two
@@ -180,9 +178,8 @@ TEST(GBufferMaterials, TheRendererKeepsThePlanesOnlyWhereCoefficientsVary) {
     const Scene scene = with_colours ? texturedOrColouredScene(false) : testing::randomLitScene(5, 2);
     ASSERT_TRUE(renderer.render(scene, settings, reused).ok());
     EXPECT_EQ(reused.gbuffer.hasPerPixelCoefficients(), with_colours);
-    const Frame& want = with_colours ? coloured : plain;
-    EXPECT_TRUE(samePlane(reused.images[0].image.r, want.images[0].image.r));
-    EXPECT_TRUE(samePlane(reused.images[0].image.b, want.images[0].image.b));
+    expectSameFrame(reused, with_colours ? coloured : plain,
+                    with_colours ? "reused, vertex colours" : "reused, plain");
   }
 }
 

@@ -41,6 +41,17 @@ void expectSameFrame(const Frame& a, const Frame& b, const std::string& what) {
   expectSamePlane(g.view_depth, h.view_depth, what + " view depth");
   expectSamePlane3(g.position, h.position, what + " position");
   expectSamePlane3(g.normal, h.normal, what + " normal");
+  EXPECT_TRUE(g.material.size() == h.material.size() &&
+              std::equal(g.material.begin(), g.material.end(), h.material.begin()))
+      << what << " material";
+  ASSERT_EQ(g.material_coefficients.size(), h.material_coefficients.size()) << what;
+  for (size_t m = 0; m < g.material_coefficients.size(); ++m) {
+    const SurfaceCoefficients &c = g.material_coefficients[m], &d = h.material_coefficients[m];
+    EXPECT_TRUE(c.ka == d.ka && c.kd == d.kd && c.ks == d.ks && c.ke == d.ke &&
+                c.shininess == d.shininess)
+        << what << " material " << m;
+  }
+  // The per-pixel planes where the frame has them (textured scenes).
   expectSamePlane3(g.ka, h.ka, what + " ka");
   expectSamePlane3(g.kd, h.kd, what + " kd");
   expectSamePlane3(g.ks, h.ks, what + " ks");

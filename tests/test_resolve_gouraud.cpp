@@ -47,6 +47,8 @@ TEST(ResolveKernel, WritesTheScalarResolvesBitsWithGouraudColours) {
     RasterSettings simd, scalar;
     simd.tile_size = scalar.tile_size = tile;
     simd.gouraud = scalar.gouraud = true;
+    // The kernel's coefficient planes too (the table's frames have none).
+    simd.per_pixel_coefficients = scalar.per_pixel_coefficients = true;
     simd.isa = raster::RasterIsa::Avx512;
     scalar.isa = raster::RasterIsa::Scalar;
     GBuffer a, b;
@@ -58,6 +60,7 @@ TEST(ResolveKernel, WritesTheScalarResolvesBitsWithGouraudColours) {
     ASSERT_GT(covered, a.pixelCount() / 2) << what;
     EXPECT_TRUE(sameBits(a.visibility, b.visibility)) << what;
     EXPECT_TRUE(sameBits(a.view_depth, b.view_depth)) << what;
+    EXPECT_TRUE(sameBits(a.material, b.material)) << what;
     const Plane3* planes_a[] = {&a.position, &a.normal, &a.ka, &a.kd, &a.ks, &a.ke, &a.gouraud};
     const Plane3* planes_b[] = {&b.position, &b.normal, &b.ka, &b.kd, &b.ks, &b.ke, &b.gouraud};
     for (size_t k = 0; k < std::size(planes_a); ++k) {

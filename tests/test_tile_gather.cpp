@@ -33,7 +33,9 @@ bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0
 // pixel's material random (rows 0 and 5 changing pixel by pixel, the others
 // in runs), and the view reads them from the per-pixel planes or, with
 // `table`, from the material plane and table (TilePlanes): the same values
-// either way.
+// either way. Empty pixels hold kNoMaterial, and a few covered ones a
+// material past the table's end, whose coefficients are zero (nothing may
+// be read for either).
 struct Planes {
   int width = 53, height = 9;
   std::vector<uint32_t> visibility, material;
@@ -78,6 +80,14 @@ struct Planes {
       for (int x = 0; x < width; ++x)
         visibility[size_t(y * width + x)] =
             y == 2 || (y != 4 && covered(rng)) ? uint32_t(x + y) : kNoPrimitive;
+    for (size_t q = 0; q < material.size(); ++q) {
+      if (visibility[q] == kNoPrimitive) {
+        material[q] = kNoMaterial;
+      } else if (q % 17 == 0) {
+        material[q] = uint32_t(table.size()) + 2;
+        for (int k = 6; k < 19; ++k) data[k][q] = 0.0f;
+      }
+    }
     view.visibility = visibility.data();
     for (int c = 0; c < 3; ++c) {
       view.position[c] = data[c].data();
@@ -91,6 +101,7 @@ struct Planes {
     view.shininess = from_table ? nullptr : data[6].data();
     view.material = material.data();
     view.table = reinterpret_cast<const float*>(table.data());
+    view.table_size = uint32_t(table.size());
   }
   bool covered(size_t p) const { return visibility[p] != kNoPrimitive; }
   bool inRect(size_t p) const {

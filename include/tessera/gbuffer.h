@@ -21,10 +21,12 @@
 //     colours, where every pixel of a material has the same coefficients;
 //   - the per-pixel planes ka, kd, ks, ke (xyz each) and shininess, 52 more
 //     bytes a pixel (1080p: 108 MB), present only when the coefficients vary
-//     within a material (textures, vertex colours) or were asked for
-//     (RasterSettings::per_pixel_coefficients, or allocate's default for a
-//     G-buffer filled by hand). They then hold every pixel's coefficients.
-// coefficients(i) reads either. A frame drawn without the planes moves 56%
+//     within a material (textures, vertex colours) or were asked for (the
+//     G-buffer pass's RasterSettings::per_pixel_coefficients, which the
+//     tests use, or allocate's default for a G-buffer filled by hand).
+//     They then hold every pixel's coefficients.
+// coefficients(i) reads either; a covered pixel whose material is not in
+// the table reads as zero coefficients, in every reader. A frame drawn without the planes moves 56%
 // less memory through the G-buffer and lighting passes.
 //
 //   gouraud        3 float 12   vertex-lit colour, only when Gouraud shading is asked for
@@ -95,7 +97,7 @@ struct GBuffer {
   static constexpr int kCoefficientBytesPerPixel = 52;  // the per-pixel planes
 
   GBuffer() = default;
-  GBuffer(const GBuffer&) = delete;  // 180 MB at 1080p: never copied by accident
+  GBuffer(const GBuffer&) = delete;  // 83-190 MB at 1080p: never copied by accident
   GBuffer& operator=(const GBuffer&) = delete;
   GBuffer(GBuffer&&) = default;
   GBuffer& operator=(GBuffer&&) = default;
@@ -103,11 +105,17 @@ struct GBuffer {
   size_t pixelCount() const { return size_t(width) * size_t(height); }
   size_t index(int x, int y) const { return size_t(y) * size_t(width) + size_t(x); }
 
+  // All five planes, every pixel (a G-buffer filled by hand that sets only
+  // some of them reads as the material table).
   bool hasPerPixelCoefficients() const {
-    return !shininess.empty() && shininess.size() == pixelCount();
+    const size_t n = pixelCount();
+    const auto whole = [n](const Plane3& p) {
+      return p.x.size() == n && p.y.size() == n && p.z.size() == n;
+    };
+    return n > 0 && shininess.size() == n && whole(ka) && whole(kd) && whole(ks) && whole(ke);
   }
   // The coefficients at pixel i, from the planes or the material table; all
-  // zero where no primitive is visible.
+  // zero where no primitive is visible (or the material is not in the table).
   SurfaceCoefficients coefficients(size_t i) const {
     if (hasPerPixelCoefficients()) return {ka.get(i), kd.get(i), ks.get(i), ke.get(i), shininess[i]};
     const uint32_t m = material[i];
@@ -124,7 +132,8 @@ struct GBuffer {
   Plane3 emissionPlane() const;
   Plane<float> shininessPlane() const;
 
-  // Sizes every plane and clears it to the empty value; the per-pixel
+  // Sizes every plane and clears it to the empty value (and the material
+  // table to none); the per-pixel
   // coefficient planes only with per_pixel_coefficients (a G-buffer filled
   // by hand sets its coefficients there).
   void allocate(int w, int h, bool with_gouraud, bool per_pixel_coefficients = true);
