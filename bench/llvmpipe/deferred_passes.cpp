@@ -83,10 +83,10 @@ void DeferredPasses::gbufferPass(const GpuScene& scene, const FrameCamera& camer
   // Tessera's empty values: view depth +inf, visibility kNoPrimitive.
   const float inf = std::numeric_limits<float>::infinity();
   const float position_empty[4] = {0.0f, 0.0f, 0.0f, inf};
-  const float zero[4] = {0.0f, 0.0f, 0.0f, 0.0f};
   const GLuint no_primitive[4] = {0xFFFFFFFFu, 0, 0, 0};
   glClearNamedFramebufferfv(fbo, GL_COLOR, 0, position_empty);
-  glClearNamedFramebufferfv(fbo, GL_COLOR, 1, zero);
+  const GLuint zero_u[4] = {0, 0, 0, 0};
+  glClearNamedFramebufferuiv(fbo, GL_COLOR, 1, zero_u);
   glClearNamedFramebufferuiv(fbo, GL_COLOR, 2, no_primitive);
   const float far_depth = 0.0f;
   glClearNamedFramebufferfv(fbo, GL_DEPTH, 0, &far_depth);
@@ -178,9 +178,11 @@ Status DeferredPasses::readGBufferAovs(const GpuScene& scene, const FrameTargets
   gb.visibility.assign(n, kNoPrimitive);
   gb.material.assign(n, kNoMaterial);
   gb.material_coefficients = scene.materials();
-  // Target 0: position + view depth, 1: normal + material.
+  // Target 0: position + view depth, 1: normal's bits + material (the
+  // readback's floats hold the integers' bits).
   for (int target : {0, 1}) {
-    glGetTextureImage(targets.colourTexture(target), 0, GL_RGBA, GL_FLOAT,
+    glGetTextureImage(targets.colourTexture(target), 0, target == 0 ? GL_RGBA : GL_RGBA_INTEGER,
+                      target == 0 ? GL_FLOAT : GL_UNSIGNED_INT,
                       GLsizei(readback_.size() * sizeof(float)), readback_.data());
     if (Status s = glStatus("reading the G-buffer back"); !s) return s;
     Plane3& p = target == 0 ? gb.position : gb.normal;

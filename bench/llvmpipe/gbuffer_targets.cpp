@@ -45,7 +45,7 @@ Expected<FrameTargets> FrameTargets::create(int width, int height) {
   FrameTargets f;
   f.width_ = width;
   f.height_ = height;
-  constexpr GLenum kFormats[kGBufferColourTargets] = {GL_RGBA32F, GL_RGBA32F, GL_R32UI};
+  constexpr GLenum kFormats[kGBufferColourTargets] = {GL_RGBA32F, GL_RGBA32UI, GL_R32UI};
   glCreateFramebuffers(1, &f.gbuffer_fbo_);
   GLenum draw_buffers[kGBufferColourTargets];
   for (int i = 0; i < kGBufferColourTargets; ++i) {

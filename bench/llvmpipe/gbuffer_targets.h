@@ -5,7 +5,7 @@
 //   target                   format                bytes  Tessera's planes
 //   depth                    DEPTH_COMPONENT32F    4      depth (reversed Z)
 //   0 position_view_depth    RGBA32F               16     position, view_depth
-//   1 normal_material        RGBA32F               16     normal, material (its bits)
+//   1 normal_material        RGBA32UI              16     normal (its bits), material
 //   2 visibility             R32UI                 4      visibility
 //   beauty                   RGBA32F                      the Phong image
 #pragma once

@@ -4,8 +4,10 @@
 //   G-buffer pass   every instance drawn once (one instanced draw per mesh
 //                   and material) into three targets, 40 bytes per pixel
 //                   as Tessera's GBuffer of an untextured frame: depth
-//                   (reversed Z, float), position + view depth, normal +
-//                   material index (its bits) (RGBA32F), visibility (R32UI)
+//                   (reversed Z, float), position + view depth (RGBA32F),
+//                   normal (its bits) + material index (RGBA32UI: a float
+//                   target may flush an index's denormal bits to zero),
+//                   visibility (R32UI)
 //   lighting pass   a full-screen triangle reading the targets with
 //                   texelFetch, the pixel's material from an SSBO of the
 //                   materials' coefficients, every light of an SSBO, the
@@ -49,7 +51,7 @@ uniform vec3 u_eye;
 uniform vec3 u_forward;
 uniform uint u_material;
 layout(location = 0) out vec4 o_position_view_depth;
-layout(location = 1) out vec4 o_normal_material;
+layout(location = 1) out uvec4 o_normal_material;
 layout(location = 2) out uint o_visibility;
 void main() {
   // The interpolated normal, renormalized; the face normal where opposite
@@ -69,7 +71,7 @@ void main() {
     visibility |= 0x80000000u;
   }
   o_position_view_depth = vec4(v_world, dot(v_world - u_eye, u_forward));
-  o_normal_material = vec4(n, uintBitsToFloat(u_material));
+  o_normal_material = uvec4(floatBitsToUint(n), u_material);
   o_visibility = visibility;
 }
 )glsl";
@@ -102,7 +104,7 @@ struct Material {
 };
 layout(std430, binding = 2) readonly buffer Materials { Material materials[]; };
 layout(binding = 0) uniform sampler2D t_position_view_depth;
-layout(binding = 1) uniform sampler2D t_normal_material;
+layout(binding = 1) uniform usampler2D t_normal_material;
 layout(binding = 2) uniform usampler2D t_visibility;
 uniform vec3 u_ambient;  // La_scene + ambient lights + every light's La (seed mode)
 uniform vec3 u_eye;
@@ -124,10 +126,10 @@ void main() {
     return;
   }
   vec4 pv = texelFetch(t_position_view_depth, pixel, 0);
-  vec4 nm = texelFetch(t_normal_material, pixel, 0);
-  Material m = materials[floatBitsToUint(nm.w)];
+  uvec4 nm = texelFetch(t_normal_material, pixel, 0);
+  Material m = materials[nm.w];
   vec4 a = m.ka_ke_r, d = m.kd_ke_g, s = m.ks_ke_b;
-  vec3 p = pv.xyz, n = nm.xyz;
+  vec3 p = pv.xyz, n = uintBitsToFloat(nm.xyz);
   float alpha = m.shininess.x;
   vec3 ka = a.xyz, kd = d.xyz, ks = s.xyz, ke = vec3(a.w, d.w, s.w);
   vec3 v = u_orthographic ? -u_forward : normalize(u_eye - p);
