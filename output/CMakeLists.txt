@@ -2,6 +2,7 @@
 tessera_layer(output DEPENDS render)
 target_sources(tessera_output PRIVATE
   atomic_file.cpp
+  display_transform.cpp
   exr_header.cpp
   exr_input.cpp
   exr_output.cpp

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "output/atomic_file.h"
+#include "output/display_transform.h"
 #include "output/png_filter.h"
 #include "output/srgb_quantize.h"
 #include "output/tonemap.h"
@@ -42,27 +43,27 @@ struct PngJob {
   int level = 1;
   int strategy = Z_DEFAULT_STRATEGY;  // zlib's
   std::size_t row_bytes = 0;  // width * 3 * bits / 8
+  Isa isa = Isa::Scalar;      // the 8-bit display transform's kernel
 };
 
 // Row y of the display image: display transform, sRGB, quantized (16-bit
-// samples big-endian, as PNG stores them).
+// samples big-endian, as PNG stores them). The 8-bit rows go through
+// output/display_transform.h's kernels (the same bytes from each).
 void encodeRow(const PngJob& job, int y, unsigned char* out) {
-  const Srgb8Table& srgb8 = srgb8Table();
   const std::size_t offset = std::size_t(y) * std::size_t(job.width);
+  if (job.bits == 8) {
+    displayRow8(job.isa, job.tonemap, job.scale, job.planes[0] + offset, job.planes[1] + offset,
+                job.planes[2] + offset, std::size_t(job.width), out);
+    return;
+  }
   for (std::size_t x = 0; x < std::size_t(job.width); ++x) {
     const std::size_t i = offset + x;
     const glm::dvec3 mapped = displayColor(job.tonemap, job.scale, job.planes[0][i],
                                            job.planes[1][i], job.planes[2][i]);
-    if (job.bits == 16) {
-      for (int c = 0; c < 3; ++c) {
-        const int v = srgbQuantize16(mapped[c]);
-        out[6 * x + 2 * std::size_t(c)] = static_cast<unsigned char>(v >> 8);
-        out[6 * x + 2 * std::size_t(c) + 1] = static_cast<unsigned char>(v & 0xff);
-      }
-    } else {
-      for (int c = 0; c < 3; ++c) {
-        out[3 * x + std::size_t(c)] = static_cast<unsigned char>(srgbQuantize8(srgb8, mapped[c]));
-      }
+    for (int c = 0; c < 3; ++c) {
+      const int v = srgbQuantize16(mapped[c]);
+      out[6 * x + 2 * std::size_t(c)] = static_cast<unsigned char>(v >> 8);
+      out[6 * x + 2 * std::size_t(c) + 1] = static_cast<unsigned char>(v & 0xff);
     }
   }
 }
@@ -247,6 +248,7 @@ Status writePng(const std::filesystem::path& path, int width, int height, const 
   // matches at 16 (RLE is 60% larger there): bench/results/output.md.
   if (options.filter != PngFilter::None) job.strategy = display.bits == 8 ? Z_RLE : Z_FILTERED;
   job.row_bytes = std::size_t(width) * 3 * std::size_t(display.bits / 8);
+  job.isa = displayRowIsa();
 
   const int strip_rows =
       int(std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(height),
