@@ -2,6 +2,7 @@
 
 #include <atomic>
 
+#include "output/display_transform_kernel.h"
 #include "output/srgb_quantize.h"
 #include "output/tonemap.h"
 
@@ -24,14 +25,18 @@ void displayRow8Scalar(Tonemap op, double scale, const float* r, const float* g,
 
 Isa displayRowIsa() {
   if (force_scalar.load(std::memory_order_relaxed)) return Isa::Scalar;
-  return Isa::Scalar;
+  return isaAvailable(Isa::Avx512) ? Isa::Avx512 : Isa::Scalar;
 }
 
 void forceScalarDisplayRows(bool scalar) { force_scalar.store(scalar, std::memory_order_relaxed); }
 
 void displayRow8(Isa isa, Tonemap op, double scale, const float* r, const float* g,
                  const float* b, std::size_t n, unsigned char* out) {
+#if TESSERA_HAVE_AVX512
+  if (isa == Isa::Avx512) return displayRow8Avx512(op, scale, r, g, b, n, out);
+#else
   (void)isa;
+#endif
   displayRow8Scalar(op, scale, r, g, b, n, out);
 }
 
