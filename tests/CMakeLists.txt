@@ -8,6 +8,7 @@ add_executable(tessera_tests
   test_cli.cpp
   test_clip.cpp
   test_denormals.cpp
+  test_display_transform.cpp
   test_exr_cli.cpp
   test_exr_output.cpp
   test_frames.cpp
@@ -77,6 +78,9 @@ endif()
 if(TESSERA_SIMD AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_property(SOURCE test_texture_sampling_simd.cpp APPEND PROPERTY
                COMPILE_DEFINITIONS "TESSERA_TEST_HAVE_RESOLVE_AVX512=1")
+  # The display transform kernel's colours, before quantization.
+  set_property(SOURCE test_display_transform.cpp APPEND PROPERTY
+               COMPILE_DEFINITIONS "TESSERA_TEST_HAVE_DISPLAY_AVX512=1")
 endif()
 gtest_discover_tests(tessera_tests DISCOVERY_TIMEOUT 60)
 
