@@ -35,11 +35,12 @@ inline void expectSameGBuffer(const GBuffer& g, const GBuffer& w, const std::str
   EXPECT_TRUE(samePlane(g.material, w.material)) << what << ": material";
   EXPECT_EQ(g.material_coefficients.size(), w.material_coefficients.size()) << what;
   if (g.material_coefficients.size() == w.material_coefficients.size() &&
-      !g.material_coefficients.empty())
+      !g.material_coefficients.empty()) {
     EXPECT_EQ(std::memcmp(g.material_coefficients.data(), w.material_coefficients.data(),
                           g.material_coefficients.size() * sizeof(SurfaceCoefficients)),
               0)
         << what << ": material coefficients";
+  }
   EXPECT_TRUE(samePlane3(g.ka, w.ka)) << what << ": ka";
   EXPECT_TRUE(samePlane3(g.kd, w.kd)) << what << ": kd";
   EXPECT_TRUE(samePlane3(g.ks, w.ks)) << what << ": ks";

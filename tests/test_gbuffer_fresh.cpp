@@ -139,7 +139,9 @@ TEST(GBufferFresh, ReshapeClaimsZerosOnlyWhenThePlanesHoldThem) {
       EXPECT_EQ(g.width, kH);
       // Asking for the Gouraud or coefficient planes newly: they are fresh,
       // the others not.
-      if (!gouraud) EXPECT_FALSE(g.reshape(kH, kW, true, per_pixel)) << what;
+      if (!gouraud) {
+        EXPECT_FALSE(g.reshape(kH, kW, true, per_pixel)) << what;
+      }
       EXPECT_FALSE(g.reshape(kH, kW, true, !per_pixel)) << what;
       EXPECT_EQ(g.hasPerPixelCoefficients(), !per_pixel) << what;
     }
