@@ -622,9 +622,16 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
       const int x1 = std::min(rect.x1, x0 + kSegment);
       const int32_t* const entry = primitives.index(x0, y);
       const double* const a = column_a.data() + (x0 - rect.x0);
-      uint64_t covered = 0;  // bit i: pixel x0 + i shows a primitive (for planes_zero only)
-      if (planes_zero)
-        for (int i = 0; i < x1 - x0; ++i) covered |= uint64_t(entry[i] >= 0) << i;
+      // One pass over the segment's entries: which pixels show a primitive
+      // (bit i: pixel x0 + i, for planes_zero) and the material plane, which
+      // neither the kernel nor the scalar path writes.
+      uint64_t covered = 0;
+      for (int i = 0; i < x1 - x0; ++i) {
+        const bool shows = entry[i] >= 0;
+        covered |= uint64_t(shows) << i;
+        const uint32_t m = shows ? primitives.entry(entry[i]).material_index : kNoMaterial;
+        std::memcpy(&stage.v[kMaterialPlane][i], &m, sizeof m);
+      }
       if (kernel) {
         // The kernel leaves the textured or vertex-coloured primitives beyond
         // its sampler and the face-normal fallbacks to the scalar path.
@@ -651,10 +658,6 @@ void resolveTile(const FrameGeometry& g, const FrameCamera& camera, const TileRe
             pixel.empty(size_t(i));
           }
         }
-      }
-      for (int i = 0; i < x1 - x0; ++i) {
-        const uint32_t m = entry[i] >= 0 ? primitives.entry(entry[i]).material_index : kNoMaterial;
-        std::memcpy(&stage.v[kMaterialPlane][i], &m, sizeof m);
       }
       if (planes_zero) {
         streamCoveredLines(streamed, gb.index(x0, y), x1 - x0, covered);
