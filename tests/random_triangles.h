@@ -12,6 +12,8 @@
 #include <tessera/math.h>
 #include <tessera/scene.h>
 
+#include "gbuffer/frame_geometry.h"
+
 namespace tessera {
 
 // Appends material 1 (double-sided), mesh 1 with an identity instance, and
@@ -37,6 +39,33 @@ inline void addRandomTriangles(Scene& scene, int triangles, uint32_t seed) {
       mesh.positions.push_back(p);
       mesh.normals.push_back(glm::normalize(Vec3(u(rng), u(rng), 1.5f)));
     }
+  }
+}
+
+// A whole scene of them: a single-sided Phong mesh 0, then
+// addRandomTriangles, seen by a perspective camera at the origin with
+// vertical field of view yfov.
+inline Scene randomTriangleScene(int triangles, uint32_t seed, float yfov) {
+  Scene scene;
+  scene.materials.push_back(phongMaterial(Vec3(0.8f), Vec3(0.2f), 8.0f));
+  scene.meshes.emplace_back();
+  scene.instances.push_back({0, Mat4(1.0f)});
+  addRandomTriangles(scene, triangles, seed);
+  Camera cam;
+  cam.yfov = yfov;
+  scene.camera = cam;
+  return scene;
+}
+
+// Gouraud colours for every vertex of g, front and back side, in
+// [0.1, 2): distinct per vertex and side, so that a wrong weight, vertex or
+// side shows in the resolved bits.
+inline void addRandomGouraudColours(FrameGeometry& g, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.1f, 2.0f);
+  for (size_t v = 0; v < g.vertexCount(); ++v) {
+    g.vertex_colour_front.push_back(Vec3(u(rng), u(rng), u(rng)));
+    g.vertex_colour_back.push_back(Vec3(u(rng), u(rng), u(rng)));
   }
 }
 

@@ -96,27 +96,13 @@ struct SparseFrame {
 };
 
 SparseFrame sparseFrame(bool gouraud) {
-  Scene scene;
-  scene.materials.push_back(phongMaterial(Vec3(0.8f), Vec3(0.2f), 8.0f));
-  scene.meshes.emplace_back();
-  scene.instances.push_back({0, Mat4(1.0f)});
-  addRandomTriangles(scene, 120, 91u);
-  Camera cam;
-  cam.yfov = 1.2f;
-  scene.camera = cam;
+  const Scene scene = randomTriangleScene(120, 91u, 1.2f);
   SparseFrame f;
   f.camera = makeFrameCamera(*scene.camera, kW, kH);
   Expected<FrameGeometry> g = buildFrameGeometry(scene, f.camera);
   EXPECT_TRUE(bool(g));
   if (g) f.geometry = std::move(*g);
-  if (gouraud) {
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<float> u(0.1f, 2.0f);
-    for (size_t v = 0; v < f.geometry.vertexCount(); ++v) {
-      f.geometry.vertex_colour_front.push_back(Vec3(u(rng), u(rng), u(rng)));
-      f.geometry.vertex_colour_back.push_back(Vec3(u(rng), u(rng), u(rng)));
-    }
-  }
+  if (gouraud) addRandomGouraudColours(f.geometry, 3u);
   return f;
 }
 

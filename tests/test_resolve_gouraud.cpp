@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
-#include <random>
 
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/gbuffer_pass.h"
@@ -23,26 +22,12 @@ bool sameBits(const Plane<T>& a, const Plane<T>& b) {
 TEST(ResolveKernel, WritesTheScalarResolvesBitsWithGouraudColours) {
   if (!raster::resolveKernelAvailable() || !raster::rasterIsaAvailable(raster::RasterIsa::Avx512))
     GTEST_SKIP() << "no AVX-512 resolve kernel in this build or on this CPU";
-  Scene scene;
-  scene.materials.push_back(phongMaterial(Vec3(0.8f), Vec3(0.2f), 8.0f));
-  scene.meshes.emplace_back();
-  scene.instances.push_back({0, Mat4(1.0f)});
-  addRandomTriangles(scene, 5000, 41u);
-  Camera cam;
-  cam.yfov = 1.0f;
-  scene.camera = cam;
+  const Scene scene = randomTriangleScene(5000, 41u, 1.0f);
   constexpr int kW = 211, kH = 143;
   const FrameCamera camera = makeFrameCamera(*scene.camera, kW, kH);
   Expected<FrameGeometry> g = buildFrameGeometry(scene, camera);
   ASSERT_TRUE(bool(g));
-  // Distinct colours per vertex and side, so a wrong weight, vertex or side
-  // shows in the bits.
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(0.0f, 2.0f);
-  for (size_t v = 0; v < g->vertexCount(); ++v) {
-    g->vertex_colour_front.push_back(Vec3(u(rng), u(rng), u(rng)));
-    g->vertex_colour_back.push_back(Vec3(u(rng), u(rng), u(rng)));
-  }
+  addRandomGouraudColours(*g, 5u);
   for (int tile : {16, 40, 64}) {
     RasterSettings simd, scalar;
     simd.tile_size = scalar.tile_size = tile;
