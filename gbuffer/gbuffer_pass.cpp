@@ -35,7 +35,7 @@ GBufferPassStats renderGBuffer(const FrameGeometry& geometry, const FrameCamera&
 GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameCamera& camera,
                                      const RasterSettings& settings, GBuffer& gbuffer) {
   GBufferPassStats stats;
-  raster::PassClock clock;
+  raster::PassClock clock(settings.thread_cpu_times);
   const Stopwatch start;
   // Neither a fresh buffer nor a reused one is filled: each tile task clears
   // and writes its own pixels (faulting fresh pages in as it goes), and on
@@ -59,7 +59,8 @@ GBufferPassStats GBufferPass::render(const FrameGeometry& geometry, const FrameC
 
   t0.restart();
   std::atomic<uint64_t> fragments{0};
-  raster::PassClock walk_clock, resolve_clock;
+  raster::PassClock walk_clock(settings.thread_cpu_times);
+  raster::PassClock resolve_clock(settings.thread_cpu_times);
   // One task per tile (grain 1): tiles are uneven, so let oneTBB balance them.
   tbb::parallel_for(0, grid.tileCount(), [&](int tile) {
     if (settings.cancel && settings.cancel->load(std::memory_order_relaxed)) return;

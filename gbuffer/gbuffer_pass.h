@@ -34,6 +34,9 @@ struct RasterSettings {
   // same bits. Avx512 also resolves with the SIMD resolve kernel (the others
   // with the scalar resolve), again bit for bit.
   raster::RasterIsa isa = raster::bestRasterIsa();
+  // Fill GBufferPassStats' *_cpu_ms (thread CPU time, a system call per
+  // scope: gbuffer/pass_clock.h); off, they stay 0.
+  bool thread_cpu_times = false;
 };
 
 // Whether some pixel of the frame may have coefficients other than its
@@ -45,6 +48,7 @@ struct GBufferPassStats {
   uint64_t fragments = 0;  // samples inside a triangle, before the depth test
   double allocate_ms = 0.0;
   double bin_ms = 0.0;
+  // The *_cpu_ms only with RasterSettings::thread_cpu_times, else 0.
   double bin_cpu_ms = 0.0;  // thread CPU time of binning (clip, set up, bin)
   double raster_ms = 0.0;  // rasterize + resolve
   double total_ms = 0.0;   // the whole pass, wall time

@@ -292,5 +292,28 @@ TEST(GBufferFresh, TilesOfThousandsOfPrimitivesResolveEachPixelsOwn) {
   }
 }
 
+// Thread CPU time costs a system call per scope (gbuffer/pass_clock.h), so
+// the pass measures it only when asked; either way it draws the same pixels.
+TEST(GBufferFresh, ThreadCpuTimesOnlyWhenAsked) {
+  const SparseFrame f = sparseFrame(false);
+  RasterSettings plain, timed;
+  timed.thread_cpu_times = true;
+  GBuffer a, b;
+  const GBufferPassStats sa = renderGBuffer(f.geometry, f.camera, plain, a);
+  const GBufferPassStats sb = renderGBuffer(f.geometry, f.camera, timed, b);
+  EXPECT_GT(sa.busy_ms, 0.0);
+  EXPECT_EQ(sa.cpu_ms, 0.0);
+  EXPECT_EQ(sa.bin_cpu_ms, 0.0);
+  EXPECT_EQ(sa.walk_cpu_ms, 0.0);
+  EXPECT_EQ(sa.resolve_cpu_ms, 0.0);
+  EXPECT_GT(sb.cpu_ms, 0.0);
+  EXPECT_GT(sb.walk_cpu_ms, 0.0);
+  EXPECT_GT(sb.resolve_cpu_ms, 0.0);
+  // The tile walks and resolves are scopes inside the tile tasks, which
+  // the pass's CPU time sums together with binning.
+  EXPECT_LE(sb.walk_cpu_ms + sb.resolve_cpu_ms + sb.bin_cpu_ms, sb.cpu_ms + 1e-6);
+  expectSameGBuffer(a, b, "thread CPU times on and off");
+}
+
 }  // namespace
 }  // namespace tessera
