@@ -6,6 +6,7 @@
 // stopped by SIGINT/SIGTERM; 1 only for an internal error).
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -351,8 +352,12 @@ int runRender(const tessera::cli::RenderOptions& options) {
     FrameExrOptions exr_options = options.exr_options;
     exr_options.exr.threads = frame->stats.threads;
     exr_options.exr.attributes = frameExrAttributes(*frame, settings, options.scene.string());
+    // The PNGs leave one thread to the EXR writer beside them (below): on
+    // two cores, three busy threads slowed the EXR's copies, and the EXR,
+    // whose sync and rename wait on the disk, is the longer path (write
+    // 99 -> 85 ms for the README command, bench/results/output.md).
     PngWriteOptions png_options;
-    png_options.threads = frame->stats.threads;
+    png_options.threads = std::max(1, frame->stats.threads - 1);
     const std::optional<PixelRect> data_window =
         settings.region ? std::optional<PixelRect>(frame->region) : std::nullopt;
 
