@@ -219,9 +219,11 @@ TEST_P(TileGather, ComposeSpanWritesTheComposedColourAndZerosElsewhere) {
         ASSERT_EQ(img[4][q], with_count ? (c ? 7.0f : 0.0f) : -9.0f) << q;
       }
     }
-    for (size_t q = 0; q < p.visibility.size(); ++q)
-      if (!p.inRect(q))
+    for (size_t q = 0; q < p.visibility.size(); ++q) {
+      if (!p.inRect(q)) {
         for (auto& plane : img) ASSERT_EQ(plane[q], -9.0f) << q;
+      }
+    }
   }
   }
 }
@@ -323,8 +325,8 @@ TEST_P(TileGather, PassEqualsEveryTileShadedOnItsOwn) {
 
 INSTANTIATE_TEST_SUITE_P(Isas, TileGather,
                          ::testing::Values(KernelIsa::Scalar, KernelIsa::Avx2, KernelIsa::Avx512),
-                         [](const ::testing::TestParamInfo<KernelIsa>& info) {
-                           return std::string(isaName(info.param));
+                         [](const ::testing::TestParamInfo<KernelIsa>& isa) {
+                           return std::string(isaName(isa.param));
                          });
 
 }  // namespace
