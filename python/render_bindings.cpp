@@ -416,13 +416,14 @@ std::shared_ptr<FrameHolder> render(const py::object& renderer_obj, const SceneR
   s.default_lights = default_lights;
   s.memory_budget = budgetBytes(memory_budget_mb, "memory_budget_mb");
   if (!region.is_none()) {
-    std::vector<int> r;
+    std::vector<int> bounds;
     try {
-      r = region.cast<std::vector<int>>();
+      bounds = region.cast<std::vector<int>>();
     } catch (const py::cast_error&) {
     }
-    if (r.size() != 4) usage("region expects (x0, y0, x1, y1): 4 integers, half-open pixel bounds");
-    s.region = tessera::PixelRect{r[0], r[1], r[2], r[3]};
+    if (bounds.size() != 4)
+      usage("region expects (x0, y0, x1, y1): 4 integers, half-open pixel bounds");
+    s.region = tessera::PixelRect{bounds[0], bounds[1], bounds[2], bounds[3]};
   }
   if (!fov.is_none()) s.fov = finiteFloat(fov, "fov");
   if (!look_from.is_none()) s.look_from = toVec3(look_from, "look_from");

@@ -66,6 +66,7 @@ Status checkFrameBudget(const FrameSize& size, uint64_t budget_bytes, const std:
 Status checkFrameBudget(const Scene& scene, const RenderSettings& settings,
                         const std::string& what) {
   FrameSize size;
+  size.per_pixel_coefficients = settings.per_pixel_coefficients;
   for (const MeshInstance& inst : scene.instances) {
     if (inst.mesh >= scene.meshes.size()) continue;  // validateScene reports it
     const Mesh& mesh = scene.meshes[inst.mesh];

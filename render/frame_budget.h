@@ -36,7 +36,8 @@ struct FrameSize {
   uint64_t lights = 0;
   size_t variants = 1;
   bool gouraud = false;  // adds a G-buffer plane and per-vertex colours
-  // Textures or vertex colours: the G-buffer's per-pixel coefficient planes.
+  // The G-buffer's per-pixel coefficient planes: textures, vertex colours
+  // or RenderSettings::per_pixel_coefficients.
   bool per_pixel_coefficients = false;
 };
 

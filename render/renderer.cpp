@@ -303,6 +303,7 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
       StageScope stage(progress, "gbuffer");
       clock.restart();
       RasterSettings raster{settings.tile_size, PixelRect{}, control.cancel, gouraud};
+      raster.per_pixel_coefficients = settings.per_pixel_coefficients;
       if (settings.region) {
         // Grown by the toon outlines' reach, so the pixels at the region's
         // edge see the same neighbours as in the full frame.

@@ -21,6 +21,7 @@
 #include "gbuffer/gbuffer_pass.h"
 #include "lighting/lighting_pass.h"
 #include "lighting_fixtures.h"
+#include "render/frame_budget.h"
 #include "temp_dir_test.h"
 
 namespace tessera {
@@ -181,6 +182,70 @@ TEST(GBufferMaterials, TheRendererKeepsThePlanesOnlyWhereCoefficientsVary) {
     expectSameFrame(reused, with_colours ? coloured : plain,
                     with_colours ? "reused, vertex colours" : "reused, plain");
   }
+}
+
+// RenderSettings::per_pixel_coefficients: the renderer fills the planes on
+// an untextured scene too, each pixel's its material's (the table frame's
+// expanded planes, bit for bit), the images do not change, and the memory
+// estimate counts the planes' bytes.
+TEST(GBufferMaterials, TheRendererFillsThePlanesWhenAsked) {
+  const Scene scene = testing::randomLitScene(6, 3);
+  RenderSettings table_settings;
+  table_settings.width = 96;
+  table_settings.height = 64;
+  RenderSettings planes_settings = table_settings;
+  planes_settings.per_pixel_coefficients = true;
+  Renderer renderer(2);
+  Frame table, planes;
+  ASSERT_TRUE(renderer.render(scene, table_settings, table).ok());
+  ASSERT_TRUE(renderer.render(scene, planes_settings, planes).ok());
+  ASSERT_FALSE(table.gbuffer.hasPerPixelCoefficients());
+  ASSERT_TRUE(planes.gbuffer.hasPerPixelCoefficients());
+  const GBuffer& a = table.gbuffer;
+  const GBuffer& b = planes.gbuffer;
+  EXPECT_TRUE(samePlane(a.material, b.material));
+  for (const auto& [got, want] :
+       {std::pair{a.ambientPlane(), b.ka}, std::pair{a.diffusePlane(), b.kd},
+        std::pair{a.specularPlane(), b.ks}, std::pair{a.emissionPlane(), b.ke}}) {
+    EXPECT_TRUE(samePlane(got.x, want.x) && samePlane(got.y, want.y) && samePlane(got.z, want.z));
+  }
+  EXPECT_TRUE(samePlane(a.shininessPlane(), b.shininess));
+  ASSERT_EQ(table.images.size(), 1u);
+  ASSERT_EQ(planes.images.size(), 1u);
+  const RgbaImage& ia = table.images[0].image;
+  const RgbaImage& ib = planes.images[0].image;
+  EXPECT_TRUE(samePlane(ia.r, ib.r) && samePlane(ia.g, ib.g) && samePlane(ia.b, ib.b) &&
+              samePlane(ia.a, ib.a));
+
+  // The planes' 52 bytes a pixel, in the estimate: a budget that holds the
+  // table's frame and not one byte more refuses the planes' frame.
+  FrameSize size;
+  size.width = 96;
+  size.height = 64;
+  size.triangles = 1;
+  size.instanced_vertices = 3;
+  const uint64_t table_bytes = estimateFrame(size).total();
+  size.per_pixel_coefficients = true;
+  EXPECT_EQ(estimateFrame(size).total() - table_bytes,
+            uint64_t(96) * 64 * GBuffer::kCoefficientBytesPerPixel);
+  Scene one = testing::randomLitScene(1, 1);
+  RenderSettings tight = table_settings;
+  tight.width = 640;  // the pixels dominate the estimate
+  tight.height = 480;
+  FrameSize exact;
+  exact.width = 640;
+  exact.height = 480;
+  for (const MeshInstance& inst : one.instances) {
+    exact.instanced_vertices += one.meshes[inst.mesh].positions.size();
+    exact.triangles += one.meshes[inst.mesh].triangleCount();
+  }
+  exact.lights = one.lights.size() + 1;
+  tight.memory_budget = estimateFrame(exact).total();
+  EXPECT_TRUE(checkFrameBudget(one, tight, "one.gltf").ok());
+  tight.per_pixel_coefficients = true;
+  const Status over = checkFrameBudget(one, tight, "one.gltf");
+  ASSERT_FALSE(over.ok());
+  EXPECT_EQ(over.error().kind, ErrorKind::Resource);
 }
 
 // The albedo AOV of a frame drawn with the table holds each pixel's kd, as

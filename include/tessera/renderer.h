@@ -58,6 +58,11 @@ struct RenderSettings {
   CullingMode culling = CullingMode::Tiles;
   int lighting_tile = 16;      // lighting tile side, 4..32 pixels
   bool light_count = false;    // fill Frame::light_count (lights evaluated per pixel)
+  // Fill the G-buffer's per-pixel ka, kd, ks, ke and shininess planes even
+  // where every pixel of a material has its coefficients (no textures, no
+  // vertex colours) and the material table would do (<tessera/gbuffer.h>):
+  // for code that reads the planes directly. 52 bytes a pixel more.
+  bool per_pixel_coefficients = false;
   bool default_lights = true;  // the default rig for a scene without lights and ambient
   // Bytes the frame may allocate (the G-buffer, the images, the vertex
   // stage, the bins, the lights); 0: half of this process's memory. A larger
