@@ -146,6 +146,10 @@ class SceneBuilder {
                     const std::string& path, ColorSpace space, TextureRef& out);
   Status textureOf(size_t texture_index, ColorSpace space, int32_t& out);
   Status decodedImage(size_t image_index, const DecodedImage*& out);
+  void decodeTexturesAhead();
+  bool imageBytes(size_t image_index, const unsigned char*& bytes, size_t& size) const;
+  std::string imageWhat(size_t image_index) const;
+  std::string textureName(size_t image_index) const;
 
   template <class T>
   Status readAccessor(int index, const std::string& user, AccessorUse use, std::vector<T>& out,
@@ -171,6 +175,12 @@ class SceneBuilder {
   // Decoded once per image; one Texture (mip chain) per image and colour space.
   std::vector<std::optional<DecodedImage>> images_;
   std::vector<std::array<int32_t, 2>> texture_of_image_;
+  // Decoded, and made into mip chains (per colour space: [1] sRGB), in
+  // parallel before the materials are converted (decodeTexturesAhead);
+  // decodedImage and textureOf take them from here, in the order and with
+  // the checks of a sequential load.
+  std::vector<std::optional<Expected<DecodedImage>>> images_ahead_;
+  std::vector<std::array<std::shared_ptr<const Texture>, 2>> textures_ahead_;
   std::vector<std::pair<int, glm::dmat4>> camera_nodes_;
   // Per glTF mesh and primitive: -2 not built yet, -1 skipped, else the index
   // in scene_.meshes, so a primitive used by several nodes is stored once.

@@ -2,7 +2,11 @@
 // textures (decoded images, samplers, KHR_texture_transform).
 #include "scene/gltf_builder.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
+#include <memory>
+#include <utility>
 
 namespace tessera::gltf {
 
@@ -64,26 +68,111 @@ Status SceneBuilder::readNumber(const Value& phong, const char* key, const std::
   return {};
 }
 
+std::string SceneBuilder::imageWhat(size_t image_index) const {
+  return file_ + ": " + indexed("images", image_index);
+}
+
+std::string SceneBuilder::textureName(size_t image_index) const {
+  const tinygltf::Image& source = model_.images[image_index];
+  return source.name.empty() ? source.uri : source.name;
+}
+
+// The image's encoded bytes: its bufferView's (in range: checkIndices
+// checked the view), or those checkImageWithoutDecoding kept for a uri.
+bool SceneBuilder::imageBytes(size_t image_index, const unsigned char*& bytes,
+                              size_t& size) const {
+  const tinygltf::Image& image = model_.images[image_index];
+  bytes = nullptr;
+  size = 0;
+  if (image.bufferView >= 0) {
+    const tinygltf::BufferView& view = model_.bufferViews[static_cast<size_t>(image.bufferView)];
+    bytes = model_.buffers[static_cast<size_t>(view.buffer)].data.data() + view.byteOffset;
+    size = view.byteLength;
+  } else if (image.as_is) {
+    bytes = image.image.data();
+    size = image.image.size();
+  }
+  return bytes != nullptr && size != 0;
+}
+
+// The images the materials' four texture slots name, decoded and made into
+// mip chains on the loading thread's arena, each image and each (image,
+// colour space) a task: a model's textures (DamagedHelmet's five 2048^2
+// JPEGs) took most of its load on one thread. Only when their decoded sizes
+// (from the headers) and mip chains fit in the memory budget that is left;
+// otherwise, and for an image whose header cannot be read, the sequential
+// path below decodes and reports. Decoding and mip making are deterministic,
+// so the scene is the same either way.
+void SceneBuilder::decodeTexturesAhead() {
+  const size_t image_count = model_.images.size();
+  images_ahead_.assign(image_count, std::nullopt);
+  textures_ahead_.assign(image_count, {});
+  std::vector<std::array<bool, 2>> wanted(image_count, {false, false});
+  auto want = [&](int texture, ColorSpace space) {
+    if (texture < 0 || static_cast<size_t>(texture) >= model_.textures.size()) return;
+    const int source = model_.textures[static_cast<size_t>(texture)].source;
+    if (source < 0 || static_cast<size_t>(source) >= image_count) return;
+    wanted[static_cast<size_t>(source)][space == ColorSpace::Srgb ? 1 : 0] = true;
+  };
+  for (const tinygltf::Material& m : model_.materials) {  // convertMaterial's slots
+    want(m.pbrMetallicRoughness.baseColorTexture.index, ColorSpace::Srgb);
+    want(m.pbrMetallicRoughness.metallicRoughnessTexture.index, ColorSpace::Linear);
+    want(m.emissiveTexture.index, ColorSpace::Srgb);
+    want(m.normalTexture.index, ColorSpace::Linear);
+  }
+  std::vector<size_t> images;
+  std::vector<std::pair<size_t, int>> chains;  // (image, [1] sRGB)
+  uint64_t bytes_needed = 0;
+  for (size_t i = 0; i < image_count; ++i) {
+    if (!wanted[i][0] && !wanted[i][1]) continue;
+    const unsigned char* bytes = nullptr;
+    size_t size = 0;
+    if (!imageBytes(i, bytes, size)) continue;
+    const auto dims = imageDimensions(bytes, size);
+    if (!dims || dims->first == 0 || dims->second == 0) continue;
+    if (uint64_t{dims->first} * dims->second > max_image_pixels_) continue;
+    images.push_back(i);
+    bytes_needed += uint64_t{dims->first} * dims->second * 4;
+    for (int srgb : {0, 1}) {
+      if (!wanted[i][size_t(srgb)]) continue;
+      chains.emplace_back(i, srgb);
+      bytes_needed += textureBytes(int(dims->first), int(dims->second));
+    }
+  }
+  if (chains.size() < 2 || bytes_needed > budget_left_) return;
+  tbb::parallel_for(size_t(0), images.size(), [&](size_t k) {
+    const size_t i = images[k];
+    const unsigned char* bytes = nullptr;
+    size_t size = 0;
+    imageBytes(i, bytes, size);
+    images_ahead_[i] = decodeImage(bytes, size, max_image_pixels_, imageWhat(i));
+  });
+  tbb::parallel_for(size_t(0), chains.size(), [&](size_t k) {
+    const auto [i, srgb] = chains[k];
+    const Expected<DecodedImage>& image = *images_ahead_[i];
+    if (!image) return;
+    textures_ahead_[i][size_t(srgb)] = std::make_shared<const Texture>(
+        makeTexture(image->rgba.data(), image->width, image->height,
+                    srgb ? ColorSpace::Srgb : ColorSpace::Linear, textureName(i)));
+  });
+}
+
 // The image's pixels, decoded on first use (core/image_decode.h) and kept
 // for the other textures and colour spaces that use it.
 Status SceneBuilder::decodedImage(size_t image_index, const DecodedImage*& out) {
   std::optional<DecodedImage>& slot = images_[image_index];
   if (!slot) {
-    const tinygltf::Image& image = model_.images[image_index];
-    const std::string what = file_ + ": " + indexed("images", image_index);
-    const unsigned char* bytes = nullptr;
-    size_t size = 0;
-    if (image.bufferView >= 0) {  // in range: checkIndices checked the view
-      const tinygltf::BufferView& view = model_.bufferViews[static_cast<size_t>(image.bufferView)];
-      bytes = model_.buffers[static_cast<size_t>(view.buffer)].data.data() + view.byteOffset;
-      size = view.byteLength;
-    } else if (image.as_is) {  // the encoded bytes checkImageWithoutDecoding kept
-      bytes = image.image.data();
-      size = image.image.size();
-    }
-    if (bytes == nullptr || size == 0)
-      return makeError(ErrorKind::Scene, what + " has no image data (neither a uri nor a bufferView)");
-    Expected<DecodedImage> decoded = decodeImage(bytes, size, max_image_pixels_, what);
+    const std::string what = imageWhat(image_index);
+    std::optional<Expected<DecodedImage>>& ahead = images_ahead_[image_index];
+    Expected<DecodedImage> decoded = [&]() -> Expected<DecodedImage> {
+      if (ahead) return std::move(*std::exchange(ahead, std::nullopt));
+      const unsigned char* bytes = nullptr;
+      size_t size = 0;
+      if (!imageBytes(image_index, bytes, size))
+        return makeError(ErrorKind::Scene,
+                         what + " has no image data (neither a uri nor a bufferView)");
+      return decodeImage(bytes, size, max_image_pixels_, what);
+    }();
     if (!decoded) return decoded.error();
     if (decoded->rgba.size() > budget_left_)
       return makeError(ErrorKind::Resource, what + " needs " +
@@ -107,11 +196,14 @@ Status SceneBuilder::textureOf(size_t image_index, ColorSpace space, int32_t& ou
                        file_ + ": " + indexed("images", image_index) + "'s mip chain needs " +
                            std::to_string(bytes >> 20) + " MiB, over the memory budget left");
     budget_left_ -= bytes;
-    const tinygltf::Image& source = model_.images[image_index];
     cached = static_cast<int32_t>(scene_.textures.size());
-    scene_.textures.push_back(std::make_shared<const Texture>(
-        makeTexture(image->rgba.data(), image->width, image->height, space,
-                    source.name.empty() ? source.uri : source.name)));
+    std::shared_ptr<const Texture>& ahead =
+        textures_ahead_[image_index][space == ColorSpace::Srgb ? 1 : 0];
+    scene_.textures.push_back(
+        ahead ? std::move(ahead)
+              : std::make_shared<const Texture>(makeTexture(image->rgba.data(), image->width,
+                                                            image->height, space,
+                                                            textureName(image_index))));
   }
   out = cached;
   return {};
@@ -345,6 +437,7 @@ Status SceneBuilder::convertMaterial(size_t index, Material& out) {
 }
 
 Status SceneBuilder::convertMaterials() {
+  decodeTexturesAhead();
   scene_.materials.resize(model_.materials.size());
   for (size_t i = 0; i < model_.materials.size(); ++i)
     if (Status s = convertMaterial(i, scene_.materials[i]); !s.ok()) return s;

@@ -7,16 +7,17 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include <tessera/error.h>
+
+#include "core/large_array.h"
 
 namespace tessera {
 
 struct DecodedImage {
   int width = 0, height = 0;
   int channels = 0;           // in the file: 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA
-  std::vector<uint8_t> rgba;  // always 4 channels, 8 bits, row 0 at the top
+  LargeArray<uint8_t> rgba;  // always 4 channels, 8 bits, row 0 at the top
 };
 
 // `what` names the image in messages ("scene.gltf: images[2]").

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdint>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -31,9 +34,9 @@ uint8_t quantize(float v) { return uint8_t(std::clamp(std::lround(v * 255.0f), 0
 // One level down: each texel averages the 2x2 (or, at an odd edge, 2x1,
 // 1x2) block above it. sRGB colour averages in linear light, alpha and
 // linear data as they are.
-void downsample(const uint8_t* src, int sw, int sh, uint8_t* dst, int dw, int dh, bool srgb,
-                const float* table) {
-  for (int y = 0; y < dh; ++y) {
+void downsampleRows(const uint8_t* src, int sw, int sh, uint8_t* dst, int dw, int y_begin,
+                    int y_end, bool srgb, const float* table) {
+  for (int y = y_begin; y < y_end; ++y) {
     const int y0 = std::min(2 * y, sh - 1), y1 = std::min(2 * y + 1, sh - 1);
     for (int x = 0; x < dw; ++x) {
       const int x0 = std::min(2 * x, sw - 1), x1 = std::min(2 * x + 1, sw - 1);
@@ -48,6 +51,22 @@ void downsample(const uint8_t* src, int sw, int sh, uint8_t* dst, int dw, int dh
       }
     }
   }
+}
+
+// Rows in parallel where there are enough texels (each output texel is its
+// own; the result does not depend on the split): a 2048^2 sRGB level took
+// ~40 ms on one thread, mostly the per-channel pow and round.
+void downsample(const uint8_t* src, int sw, int sh, uint8_t* dst, int dw, int dh, bool srgb,
+                const float* table) {
+  constexpr int kParallelTexels = 1 << 16;
+  if (int64_t(dw) * dh < kParallelTexels) {
+    downsampleRows(src, sw, sh, dst, dw, 0, dh, srgb, table);
+    return;
+  }
+  const int grain = std::max(1, kParallelTexels / 8 / dw);
+  tbb::parallel_for(tbb::blocked_range<int>(0, dh, grain), [&](const tbb::blocked_range<int>& r) {
+    downsampleRows(src, sw, sh, dst, dw, r.begin(), r.end(), srgb, table);
+  });
 }
 
 // Reserves the texel storage and asks for transparent huge pages before it

@@ -8,6 +8,7 @@
 // whose UVs run u = s (x + 1) / 2, v = s (1 - y) / 2 (glTF's v grows down the
 // image), so pixel (px, py)'s sample sits at u = s (px + 1/2) / W,
 // v = s (py + 1/2) / H.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -534,6 +536,108 @@ TEST_F(Textures, UndecodableImageIsASceneErrorNamingIt) {
   EXPECT_EQ(loaded.error().kind, ErrorKind::Scene);
   EXPECT_NE(loaded.error().message.find("broken.gltf"), std::string::npos);
   EXPECT_NE(loaded.error().message.find("images[0]"), std::string::npos);
+}
+
+// A model's textures are decoded and their mip chains made in parallel
+// (scene/gltf_materials.cpp, decodeTexturesAhead). Each material slot still
+// gets its own image in its own colour space: the chains equal makeTexture
+// on the images' known texels, and level 1 (256 x 256, made in row blocks
+// on several threads) equals a 2 x 2 box filter computed here.
+TEST_F(Textures, TexturesMadeInParallelHoldEachSlotsImage) {
+  constexpr int kSide = 512;
+  auto pattern = [](int which) {
+    std::vector<uint8_t> rgba;
+    for (int j = 0; j < kSide; ++j)
+      for (int i = 0; i < kSide; ++i) {
+        const uint8_t texel[3][4] = {
+            {uint8_t(i), uint8_t(j), uint8_t(i ^ j), 255},
+            {uint8_t(i * 3 + j), 128, uint8_t(i >> 1), 255},
+            {uint8_t(j >> 1), uint8_t(i + j * 5), 64, 200}};
+        rgba.insert(rgba.end(), texel[which], texel[which] + 4);
+      }
+    return rgba;
+  };
+  const std::vector<uint8_t> images[3] = {pattern(0), pattern(1), pattern(2)};
+  Fixture f;
+  for (const std::vector<uint8_t>& image : images)
+    f.images.push_back({{"uri", pngUri(image, kSide, kSide)}});
+  for (int source : {0, 1, 2, 0}) f.textures.push_back({{"source", source}});
+  f.material = {{"pbrMetallicRoughness",
+                 {{"baseColorTexture", {{"index", 0}}},
+                  {"metallicRoughnessTexture", {{"index", 1}}}}},
+                {"emissiveTexture", {{"index", 2}}},
+                {"normalTexture", {{"index", 3}}}};
+  const LoadedScene loaded = load(f.document());
+  ASSERT_EQ(loaded.scene.textures.size(), 4u);
+  const Material& m = loaded.scene.materials[0];
+  const struct {
+    const TextureRef& ref;
+    int image;
+    ColorSpace space;
+  } slots[] = {{m.base_color_texture, 0, ColorSpace::Srgb},
+               {m.metallic_roughness_texture, 1, ColorSpace::Linear},
+               {m.emissive_texture, 2, ColorSpace::Srgb},
+               {m.normal_texture, 0, ColorSpace::Linear}};
+  for (const auto& slot : slots) {
+    SCOPED_TRACE("image " + std::to_string(slot.image));
+    ASSERT_TRUE(slot.ref.valid());
+    const Texture& got = *loaded.scene.textures[size_t(slot.ref.texture)];
+    const Texture want = makeTexture(images[slot.image].data(), kSide, kSide, slot.space);
+    EXPECT_EQ(got.color_space, slot.space);
+    ASSERT_EQ(got.levels.size(), want.levels.size());
+    EXPECT_TRUE(got.texels == want.texels);
+    // Level 1 by hand: the mean of each 2 x 2 block, sRGB colour in linear
+    // light (the decode of SCENES.md, the encode's inverse), rounded.
+    const std::vector<uint8_t>& top = images[slot.image];
+    const uint8_t* level1 = got.level(1);
+    size_t wrong = 0;
+    for (int y = 0; y < kSide / 2; ++y)
+      for (int x = 0; x < kSide / 2; ++x)
+        for (int c = 0; c < 4; ++c) {
+          float sum = 0.0f;
+          for (const auto& [dx, dy] : {std::pair{0, 0}, {1, 0}, {0, 1}, {1, 1}}) {
+            const uint8_t q = top[(size_t(2 * y + dy) * kSide + size_t(2 * x + dx)) * 4 + c];
+            sum += slot.space == ColorSpace::Srgb && c < 3 ? srgbToLinear(q) : float(q) / 255.0f;
+          }
+          float mean = 0.25f * sum;
+          if (slot.space == ColorSpace::Srgb && c < 3)
+            mean = mean <= 0.0031308f ? 12.92f * mean
+                                      : 1.055f * std::pow(mean, 1.0f / 2.4f) - 0.055f;
+          const long code = std::clamp(std::lround(mean * 255.0f), 0L, 255L);
+          wrong += level1[(size_t(y) * (kSide / 2) + size_t(x)) * 4 + c] != code;
+        }
+    EXPECT_EQ(wrong, 0u);
+  }
+}
+
+// With every image decoded ahead, a load that fails still names the image a
+// material-by-material load meets first: baseColorTexture (images[1]) before
+// metallicRoughnessTexture (images[0]), both undecodable past their headers.
+TEST_F(Textures, TheFirstUndecodableImageInMaterialOrderIsTheOneNamed) {
+  std::vector<uint8_t> png;
+  stbi_write_png_to_func(
+      [](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<uint8_t>*>(context);
+        out->insert(out->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+      },
+      &png, 64, 64, 4, gradientTexels(64, 64).data(), 64 * 4);
+  png.resize(60);  // the signature, IHDR (64 x 64) and the start of IDAT
+  const std::string truncated = "data:image/png;base64," + base64(png);
+  Fixture f;
+  f.images.push_back({{"uri", truncated}});
+  f.images.push_back({{"uri", truncated}});
+  f.textures.push_back({{"source", 1}});
+  f.textures.push_back({{"source", 0}});
+  f.material = {{"pbrMetallicRoughness",
+                 {{"baseColorTexture", {{"index", 0}}},
+                  {"metallicRoughnessTexture", {{"index", 1}}}}}};
+  const fs::path p = dir_ / "truncated.gltf";
+  std::ofstream(p) << f.document().dump();
+  Expected<LoadedScene> loaded = loadGltf(p);
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.error().kind, ErrorKind::Scene);
+  EXPECT_NE(loaded.error().message.find("images[1] could not be decoded"), std::string::npos)
+      << loaded.error().message;
 }
 
 TEST_F(Textures, BlendIsDrawnOpaqueWithAWarning) {
