@@ -11,6 +11,7 @@
 
 #include "core/cpu_features.h"
 #include "core/isa.h"
+#include "core/large_array.h"
 #include "gbuffer/primitive_table.h"
 #include "gbuffer/resolve_kernel.h"
 #include "gbuffer/surface_coefficients.h"
@@ -292,6 +293,7 @@ class TilePrimitives {
                const uint32_t* visibility, size_t stride, const TileRect& rect, bool simd) {
     const int w = rect.x1 - rect.x0, h = rect.y1 - rect.y0;
     const size_t pixels = size_t(w) * size_t(h);
+    if (entries_.capacity() == 0) entries_.reserve(kInitialEntries);
     if (index_.size() < pixels) index_.resize(pixels);
     table_.begin();
     for (int y = 0; y < h; ++y) {
@@ -340,9 +342,13 @@ class TilePrimitives {
   }
 
  private:
+  // LargeArrays (core/large_array.h): huge-page memory. A std::vector's
+  // ~430-byte entries, grown tile after tile, came from malloc's 4 KiB
+  // pages: ~250 page faults per frame on two threads (12-15 us each here).
+  static constexpr size_t kInitialEntries = 1024;
   PrimitiveTable table_;
-  std::vector<PrimitiveResolve> entries_;
-  std::vector<int32_t> index_;           // per pixel of the tile, row-major
+  LargeArray<PrimitiveResolve> entries_;
+  LargeArray<int32_t> index_;           // per pixel of the tile, row-major
   int width_ = 0, x0_ = 0, y0_ = 0;
 };
 
