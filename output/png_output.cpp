@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/large_array.h"
 #include "output/atomic_file.h"
 #include "output/display_transform.h"
 #include "output/png_filter.h"
@@ -76,9 +77,10 @@ bool encodeStrip(const PngJob& job, int y0, int y1, bool last, DeflatedStrip& ou
   const std::size_t rows = std::size_t(y1 - y0);
   // The thread's buffers, kept from strip to strip (every byte is written
   // before it is read): new zero-filled ones per strip were fresh memory.
-  thread_local std::vector<unsigned char> raw, filtered;
-  raw.resize(2 * rb);
-  filtered.resize(rows * (rb + 1));
+  // In huge pages (core/large_array.h): 4 KiB pages were ~170 faults a PNG.
+  thread_local LargeArray<unsigned char> raw, filtered;
+  raw.resizeForOverwrite(2 * rb);
+  filtered.resizeForOverwrite(rows * (rb + 1));
   unsigned char* previous = raw.data();
   unsigned char* current = raw.data() + rb;
   if (y0 > 0) encodeRow(job, y0 - 1, previous);

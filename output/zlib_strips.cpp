@@ -3,7 +3,11 @@
 #include <zlib.h>
 
 #include <algorithm>
-#include <memory>
+#include <cstring>
+#include <new>
+
+#include "core/huge_pages.h"
+#include "core/large_array.h"
 
 namespace tessera {
 namespace {
@@ -26,6 +30,8 @@ class Deflater {
     }
     if (!ready_) {
       z_ = z_stream{};
+      z_.zalloc = &allocateState;
+      z_.zfree = &releaseState;
       // Raw deflate (negative window bits): the zlib header and trailer are
       // the whole stream's, written once around the strips.
       if (deflateInit2(&z_, level, Z_DEFLATED, -15, 8, strategy) != Z_OK) return nullptr;
@@ -41,19 +47,27 @@ class Deflater {
   }
   // At least `bytes` of output room, not cleared.
   unsigned char* room(std::size_t bytes) {
-    if (capacity_ < bytes) {
-      room_.reset(new unsigned char[bytes]);
-      capacity_ = bytes;
-    }
-    return room_.get();
+    room_.resizeForOverwrite(bytes);
+    return room_.data();
   }
 
  private:
+  // The stream's window and hash tables (~270 KiB) and the output room in
+  // huge pages (core/huge_pages.h): from malloc they were ~130 page faults
+  // per thread and PNG, 12-15 us each on this VM.
+  static voidpf allocateState(voidpf, uInt items, uInt size) {
+    try {
+      return large::allocate(std::size_t(items) * size, /*touch=*/false).data;
+    } catch (const std::bad_alloc&) {
+      return Z_NULL;
+    }
+  }
+  static void releaseState(voidpf, voidpf address) { large::release(address); }
+
   z_stream z_{};
   bool ready_ = false;
   int level_ = 0, strategy_ = 0;
-  std::unique_ptr<unsigned char[]> room_;
-  std::size_t capacity_ = 0;
+  LargeArray<unsigned char> room_;
 };
 
 }  // namespace
@@ -87,7 +101,12 @@ bool deflateStrip(const unsigned char* data, std::size_t size, int level, int st
     rc = deflate(&z, end ? (last ? Z_FINISH : Z_SYNC_FLUSH) : Z_NO_FLUSH);
   } while (done < size && rc == Z_OK);
   const bool good = last ? rc == Z_STREAM_END : rc == Z_OK && z.avail_in == 0;
-  out.bytes.assign(buffer, buffer + (room - z.avail_out));
+  // At least a slab block (core/huge_pages.h), not the heap: a PNG's strips
+  // of tens of KiB each, copied into new heap memory, were ~100 page faults.
+  const std::size_t produced = room - z.avail_out;
+  out.bytes.reserve(std::max(produced, large::kLargeBytes));
+  out.bytes.resizeForOverwrite(produced);
+  if (produced) std::memcpy(out.bytes.data(), buffer, produced);
   if (!good) error = "zlib: deflate failed";
   return good;
 }

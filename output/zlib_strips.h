@@ -10,10 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "core/large_array.h"
+
 namespace tessera {
 
 struct DeflatedStrip {
-  std::vector<unsigned char> bytes;  // raw deflate data
+  LargeArray<unsigned char> bytes;  // raw deflate data
   unsigned long adler = 1;           // Adler-32 of the strip's input
   std::size_t input_size = 0;
 };
