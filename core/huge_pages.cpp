@@ -27,7 +27,7 @@ namespace {
 constexpr size_t kPage = 4096;
 constexpr size_t kCacheLine = 64;
 constexpr size_t kSlabBytes = 4 * kHugePageBytes;
-constexpr int kClassCount = 5;  // 64 KiB .. 1 MiB
+constexpr int kClassCount = 9;  // 4 KiB .. 1 MiB
 static_assert(kLargeBytes << (kClassCount - 1) == kSlabClassMax);
 // Above this a first touch is split into 2 MiB tasks.
 constexpr size_t kParallelTouchBytes = 2 * kHugePageBytes;

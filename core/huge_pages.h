@@ -10,7 +10,7 @@
 // huge page, and faulted in 4 KiB pages cost more than the whole render.
 //
 // Sizes:
-//   under kLargeBytes (64 KiB)   the ordinary heap (aligned_alloc)
+//   under kLargeBytes (4 KiB)    the ordinary heap (aligned_alloc)
 //   up to kSlabClassMax (1 MiB)  a power-of-two size class, carved from
 //                                8 MiB huge-page slabs; a freed block is
 //                                kept for the next one of its class, and a
@@ -32,7 +32,9 @@
 
 namespace tessera::large {
 
-inline constexpr size_t kLargeBytes = size_t(64) << 10;
+// From one page up: the heap's 4 KiB-paged growth cost ~200 faults a
+// frame in per-tile and per-chunk arrays of 4-64 KiB (12-15 us each here).
+inline constexpr size_t kLargeBytes = size_t(4) << 10;
 inline constexpr size_t kSlabClassMax = size_t(1) << 20;
 inline constexpr size_t kHugePageBytes = size_t(2) << 20;
 

@@ -5,6 +5,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "core/large_array.h"
 #include "lighting/cull_kernels.h"
 
 namespace tessera {
@@ -55,7 +56,12 @@ void computeTileDepthBounds(const GBuffer& gb, const LightingTileGrid& grid, Ker
     const size_t stride = size_t(gb.width);
     TileDepthBounds* const row = bounds.data() + size_t(ty) * size_t(grid.tiles_x);
 
-    Plane<float> lo(size_t(padded), kInfinity), hi(size_t(padded), -kInfinity);
+    // The thread's column accumulators, kept from row to row and frame to
+    // frame (a steady frame allocates nothing).
+    thread_local LargeArray<float> lo, hi, col_min, col_scale;
+    thread_local LargeArray<uint32_t> mask;
+    lo.assign(size_t(padded), kInfinity);
+    hi.assign(size_t(padded), -kInfinity);
     kernel.depth_columns(depth, vis, stride, grid.width, rows, kNoPrimitive, lo.data(),
                          hi.data());
     for (int tx = 0; tx < grid.tiles_x; ++tx) {
@@ -73,8 +79,9 @@ void computeTileDepthBounds(const GBuffer& gb, const LightingTileGrid& grid, Ker
     // Each column gets its tile's z_min and scale (0 and 0 for an empty
     // tile, whose pixels set no bit unless covered with a NaN depth, which
     // sets bit 0 as in the reference); the padding columns get 0 too.
-    Plane<float> col_min(size_t(padded), 0.0f), col_scale(size_t(padded), 0.0f);
-    Plane<uint32_t> mask(size_t(padded), 0u);
+    col_min.assign(size_t(padded), 0.0f);
+    col_scale.assign(size_t(padded), 0.0f);
+    mask.assign(size_t(padded), 0u);
     for (int tx = 0; tx < grid.tiles_x; ++tx) {
       const int x0 = tx * grid.tile, x1 = std::min(grid.width, x0 + grid.tile);
       std::fill(col_min.data() + x0, col_min.data() + x1, row[tx].z_min);

@@ -202,7 +202,7 @@ TEST(LargeArray, BehavesLikeStdVector) {
   std::vector<uint32_t> v;
   for (int step = 0; step < 400; ++step) {
     const int op = int(rng() % 6);
-    const size_t n = rng() % 3 ? rng() % 5000 : rng() % 200000;  // some past 64 KiB
+    const size_t n = rng() % 3 ? rng() % 5000 : rng() % 200000;  // some past 64 KiB (the heap below 4 KiB, classes above)
     const uint32_t x = rng() % 3 ? uint32_t(rng()) : 0u;
     switch (op) {
       case 0: a.resize(n); v.resize(n); break;
@@ -310,6 +310,16 @@ TEST(LargeBuffers, AReusedRendererEqualsAFreshOneAndAllocatesNothingWhenSteady) 
   ASSERT_TRUE(renderer.render(scene, settings, frame).ok());
   ASSERT_TRUE(renderer.render(scene, settings, frame).ok());
   EXPECT_EQ(frame.stats.alloc_bytes, 0u) << "a steady frame allocated";
+  // A wide frame too: per-row scratch of a 2048-pixel row is past the
+  // heap's 4 KiB (core/huge_pages.h), so a per-frame temporary would show.
+  RenderSettings wide = busySettings(2048, 64);
+  wide.variants = {ShadingVariant::Phong, ShadingVariant::Toon, ShadingVariant::Gouraud,
+                   ShadingVariant::Flat};
+  wide.light_count = true;
+  ASSERT_TRUE(renderer.render(scene, wide, frame).ok());
+  ASSERT_TRUE(renderer.render(scene, wide, frame).ok());
+  EXPECT_EQ(frame.stats.alloc_bytes, 0u) << "a steady wide frame allocated";
+  ASSERT_TRUE(renderer.render(scene, settings, frame).ok());
   Expected<Frame> fresh = render(scene, settings);
   ASSERT_TRUE(fresh.ok()) << fresh.error().message;
   expectSameFrame(frame, *fresh, "reused renderer vs fresh");

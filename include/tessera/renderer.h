@@ -106,7 +106,7 @@ struct RenderStats {
   // Part of the stage times above (each stage allocates what it fills);
   // first touches inside parallel tasks add up over the threads.
   double alloc_ms = 0;
-  // Bytes of large buffers (64 KiB and up, core/huge_pages.h) allocated
+  // Bytes of large buffers (4 KiB and up, core/huge_pages.h) allocated
   // during the frame: 0 on a frame that reused everything. Counted for the
   // whole process, so a render on another Renderer at the same time adds its own.
   uint64_t alloc_bytes = 0;
