@@ -13,9 +13,12 @@
 #include <exception>
 #include <map>
 #include <new>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <tbb/task_arena.h>
 
 #include <tessera/animation.h>
 #include <tessera/gltf.h>
@@ -223,7 +226,12 @@ int runRender(const tessera::cli::RenderOptions& options) {
   load_options.scene_index = options.scene_index;
   load_options.allowed_paths = options.allow_paths;
   load_options.memory_budget = options.settings.memory_budget;
-  Expected<LoadedScene> loaded = loadGltf(options.scene, load_options);
+  // The loader decodes textures in parallel: on --threads' threads, as the frames.
+  std::optional<Expected<LoadedScene>> load_result;
+  tbb::task_arena load_arena(options.settings.threads > 0 ? options.settings.threads
+                                                          : tbb::task_arena::automatic);
+  load_arena.execute([&] { load_result.emplace(loadGltf(options.scene, load_options)); });
+  Expected<LoadedScene>& loaded = *load_result;
   if (!loaded) return fail(loaded.error());
   const double load_ms = msSince(t0);
   if (!options.quiet) {

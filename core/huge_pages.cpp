@@ -103,8 +103,8 @@ struct BlockInfo {
   uintptr_t slab;   // the slab's base, for a class block
 };
 
-// All state behind one mutex: allocations are few (tens per frame at most)
-// and each is far costlier than the lock.
+// All state behind one mutex: allocations are few (tens per frame, a few
+// per PNG and per decoded image) and each is far costlier than the lock.
 struct Allocator {
   std::mutex mutex;
   std::map<uintptr_t, Slab> slabs;  // by base
@@ -154,7 +154,8 @@ PageMode pageMode() {
 void setPageMode(PageMode mode) { g_mode.store(int(mode), std::memory_order_relaxed); }
 void resetPageMode() { g_mode.store(int(detectMode()), std::memory_order_relaxed); }
 
-Block allocate(size_t bytes, bool touch) {
+Block allocate(size_t bytes, bool touch, Accounting accounting) {
+  const bool counted = accounting == Accounting::Frame;
   if (bytes == 0) bytes = 1;
   if (bytes < kLargeBytes) {
     const size_t rounded = roundUp(bytes, kCacheLine);
@@ -194,7 +195,7 @@ Block allocate(size_t bytes, bool touch) {
         a.carve_next = at + size;
         block = Block{reinterpret_cast<void*>(at), size, true};
         slab = a.carve_slab;
-        a.fresh_bytes.fetch_add(size, std::memory_order_relaxed);
+        if (counted) a.fresh_bytes.fetch_add(size, std::memory_order_relaxed);
       }
       ++a.slabs[slab].live;
       a.live[block.data] = BlockInfo{size, c, slab};
@@ -205,9 +206,10 @@ Block allocate(size_t bytes, bool touch) {
       a.mapped += m.length;
       block = Block{m.base, m.length, true};
       a.live[block.data] = BlockInfo{m.length, -1, 0};
-      a.fresh_bytes.fetch_add(m.length, std::memory_order_relaxed);
+      if (counted) a.fresh_bytes.fetch_add(m.length, std::memory_order_relaxed);
     }
   }
+  if (!counted) return block;  // and not touched: scratch faults in as it is used
   a.blocks.fetch_add(1, std::memory_order_relaxed);
   a.bytes.fetch_add(block.bytes, std::memory_order_relaxed);
   a.alloc_ns.fetch_add(nowNs() - t0, std::memory_order_relaxed);

@@ -59,11 +59,19 @@ struct Block {
   bool zeroed = false;  // every byte is zero (fresh from the kernel)
 };
 
+// What a block is for, in counters(): a frame's buffer, counted (a frame's
+// RenderStats::alloc_bytes is their difference), or a thread's scratch
+// kept for the life of the process (the resolve's tile entries, the tile
+// bounds' accumulators, a PNG encoder's zlib state), not counted: which
+// threads of the pool work for a renderer, and so when their scratch is
+// first allocated, is the pool's choice, not the frame's.
+enum class Accounting { Frame, Scratch };
+
 // At least `bytes` (> 0), 64-byte aligned (2 MiB when the block has its own
 // huge-page mapping). With `touch`, every page of the first `bytes` is
 // first touched here, in parallel above a few MiB: that is when the kernel
 // faults it in. Throws std::bad_alloc when the memory cannot be had.
-Block allocate(size_t bytes, bool touch);
+Block allocate(size_t bytes, bool touch, Accounting accounting = Accounting::Frame);
 // Frees a block of allocate() (null: nothing). Safe from any thread.
 void release(void* data);
 
@@ -75,7 +83,8 @@ void firstTouch(void* data, size_t bytes, bool zeroed);
 // Adds time a caller spent first touching a fresh block itself (a fill).
 void addFirstTouchTime(int64_t ns);
 
-// Process-wide totals since start; a frame reports the difference.
+// Process-wide totals since start of the Frame blocks; a frame reports the
+// difference.
 struct Counters {
   uint64_t blocks = 0;      // large blocks handed out (fresh or reused)
   uint64_t bytes = 0;       // their usable bytes

@@ -34,6 +34,9 @@ class LargeArray {
   using size_type = size_t;
 
   LargeArray() = default;
+  // Accounting::Scratch for a thread's scratch kept from frame to frame
+  // (core/huge_pages.h): not counted in the allocator's counters.
+  explicit LargeArray(large::Accounting accounting) : accounting_(accounting) {}
   explicit LargeArray(size_t n) { resize(n); }
   LargeArray(size_t n, const T& value) { assign(n, value); }
   LargeArray(std::initializer_list<T> values) {
@@ -143,7 +146,7 @@ class LargeArray {
   }
 
   void grow(size_t n) {
-    const large::Block b = large::allocate(n * sizeof(T), true);
+    const large::Block b = large::allocate(n * sizeof(T), true, accounting_);
     T* const fresh = static_cast<T*>(b.data);
     if (size_) std::memcpy(static_cast<void*>(fresh), data_, size_ * sizeof(T));
     large::release(data_);
@@ -158,6 +161,7 @@ class LargeArray {
   // Elements at and past this index are known to be zero bytes (never
   // handed to the caller since the kernel zeroed them).
   size_t zero_from_ = 0;
+  large::Accounting accounting_ = large::Accounting::Frame;  // each array's own: not swapped
 };
 
 }  // namespace tessera

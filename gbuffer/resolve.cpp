@@ -347,8 +347,8 @@ class TilePrimitives {
   // pages: ~250 page faults per frame on two threads (12-15 us each here).
   static constexpr size_t kInitialEntries = 1024;
   PrimitiveTable table_;
-  LargeArray<PrimitiveResolve> entries_;
-  LargeArray<int32_t> index_;           // per pixel of the tile, row-major
+  LargeArray<PrimitiveResolve> entries_{large::Accounting::Scratch};
+  LargeArray<int32_t> index_{large::Accounting::Scratch};  // per pixel of the tile, row-major
   int width_ = 0, x0_ = 0, y0_ = 0;
 };
 

@@ -58,8 +58,10 @@ void computeTileDepthBounds(const GBuffer& gb, const LightingTileGrid& grid, Ker
 
     // The thread's column accumulators, kept from row to row and frame to
     // frame (a steady frame allocates nothing).
-    thread_local LargeArray<float> lo, hi, col_min, col_scale;
-    thread_local LargeArray<uint32_t> mask;
+    constexpr auto kScratch = large::Accounting::Scratch;
+    thread_local LargeArray<float> lo(kScratch), hi(kScratch), col_min(kScratch),
+        col_scale(kScratch);
+    thread_local LargeArray<uint32_t> mask(kScratch);
     lo.assign(size_t(padded), kInfinity);
     hi.assign(size_t(padded), -kInfinity);
     kernel.depth_columns(depth, vis, stride, grid.width, rows, kNoPrimitive, lo.data(),

@@ -78,7 +78,8 @@ bool encodeStrip(const PngJob& job, int y0, int y1, bool last, DeflatedStrip& ou
   // The thread's buffers, kept from strip to strip (every byte is written
   // before it is read): new zero-filled ones per strip were fresh memory.
   // In huge pages (core/large_array.h): 4 KiB pages were ~170 faults a PNG.
-  thread_local LargeArray<unsigned char> raw, filtered;
+  thread_local LargeArray<unsigned char> raw(large::Accounting::Scratch),
+      filtered(large::Accounting::Scratch);
   raw.resizeForOverwrite(2 * rb);
   filtered.resizeForOverwrite(rows * (rb + 1));
   unsigned char* previous = raw.data();

@@ -57,7 +57,9 @@ class Deflater {
   // per thread and PNG, 12-15 us each on this VM.
   static voidpf allocateState(voidpf, uInt items, uInt size) {
     try {
-      return large::allocate(std::size_t(items) * size, /*touch=*/false).data;
+      return large::allocate(std::size_t(items) * size, /*touch=*/false,
+                             large::Accounting::Scratch)
+          .data;
     } catch (const std::bad_alloc&) {
       return Z_NULL;
     }
@@ -67,7 +69,7 @@ class Deflater {
   z_stream z_{};
   bool ready_ = false;
   int level_ = 0, strategy_ = 0;
-  LargeArray<unsigned char> room_;
+  LargeArray<unsigned char> room_{large::Accounting::Scratch};
 };
 
 }  // namespace

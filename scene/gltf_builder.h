@@ -144,7 +144,7 @@ class SceneBuilder {
                     TextureRef& out);
   Status textureRef(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
                     const std::string& path, ColorSpace space, TextureRef& out);
-  Status textureOf(size_t texture_index, ColorSpace space, int32_t& out);
+  Status textureOf(size_t image_index, ColorSpace space, int32_t& out);
   Status decodedImage(size_t image_index, const DecodedImage*& out);
   void decodeTexturesAhead();
   bool imageBytes(size_t image_index, const unsigned char*& bytes, size_t& size) const;

@@ -108,17 +108,24 @@ void SceneBuilder::decodeTexturesAhead() {
   images_ahead_.assign(image_count, std::nullopt);
   textures_ahead_.assign(image_count, {});
   std::vector<std::array<bool, 2>> wanted(image_count, {false, false});
-  auto want = [&](int texture, ColorSpace space) {
+  auto want = [&](const tinygltf::TextureInfo& info, ColorSpace space) {
+    const int texture = info.index;
+    // textureRef skips sets past TEXCOORD_1 (KHR_texture_transform may
+    // override the set: then the ahead work is freed unused).
+    if (info.texCoord < 0 || info.texCoord > 1) return;
     if (texture < 0 || static_cast<size_t>(texture) >= model_.textures.size()) return;
     const int source = model_.textures[static_cast<size_t>(texture)].source;
     if (source < 0 || static_cast<size_t>(source) >= image_count) return;
     wanted[static_cast<size_t>(source)][space == ColorSpace::Srgb ? 1 : 0] = true;
   };
   for (const tinygltf::Material& m : model_.materials) {  // convertMaterial's slots
-    want(m.pbrMetallicRoughness.baseColorTexture.index, ColorSpace::Srgb);
-    want(m.pbrMetallicRoughness.metallicRoughnessTexture.index, ColorSpace::Linear);
-    want(m.emissiveTexture.index, ColorSpace::Srgb);
-    want(m.normalTexture.index, ColorSpace::Linear);
+    want(m.pbrMetallicRoughness.baseColorTexture, ColorSpace::Srgb);
+    want(m.pbrMetallicRoughness.metallicRoughnessTexture, ColorSpace::Linear);
+    want(m.emissiveTexture, ColorSpace::Srgb);
+    tinygltf::TextureInfo normal;
+    normal.index = m.normalTexture.index;
+    normal.texCoord = m.normalTexture.texCoord;
+    want(normal, ColorSpace::Linear);
   }
   std::vector<size_t> images;
   std::vector<std::pair<size_t, int>> chains;  // (image, [1] sRGB)
@@ -132,7 +139,10 @@ void SceneBuilder::decodeTexturesAhead() {
     if (!dims || dims->first == 0 || dims->second == 0) continue;
     if (uint64_t{dims->first} * dims->second > max_image_pixels_) continue;
     images.push_back(i);
-    bytes_needed += uint64_t{dims->first} * dims->second * 4;
+    // The pixels, and while decoding stb_image's own buffer and a JPEG's
+    // component planes, up to about as much again each: all images may be
+    // decoding at once.
+    bytes_needed += 3 * (uint64_t{dims->first} * dims->second * 4);
     for (int srgb : {0, 1}) {
       if (!wanted[i][size_t(srgb)]) continue;
       chains.emplace_back(i, srgb);
@@ -439,9 +449,15 @@ Status SceneBuilder::convertMaterial(size_t index, Material& out) {
 Status SceneBuilder::convertMaterials() {
   decodeTexturesAhead();
   scene_.materials.resize(model_.materials.size());
-  for (size_t i = 0; i < model_.materials.size(); ++i)
-    if (Status s = convertMaterial(i, scene_.materials[i]); !s.ok()) return s;
-  return {};
+  Status converted;
+  for (size_t i = 0; i < model_.materials.size() && converted.ok(); ++i)
+    converted = convertMaterial(i, scene_.materials[i]);
+  // What was decoded ahead and not taken (a slot skipped for its texCoord,
+  // a load failing first) is freed now: the rest of the load's budget
+  // counts only what the scene keeps.
+  images_ahead_.clear();
+  textures_ahead_.clear();
+  return converted;
 }
 
 // glTF's default material (B = 1, m = 1, rho = 1), appended once when needed.

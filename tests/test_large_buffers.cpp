@@ -70,8 +70,9 @@ TEST(LargeBuffers, BlocksAreAlignedSizedAndZeroedAsPromised) {
   PageModeGuard guard;
   for (large::PageMode mode : {large::PageMode::Huge, large::PageMode::Plain}) {
     large::setPageMode(mode);
-    for (size_t bytes : {size_t(1), size_t(100), 64 * kKiB - 1, 64 * kKiB, 100 * kKiB, kMiB,
-                         kMiB + 1, 3 * kMiB, 9 * kMiB + 5}) {
+    for (size_t bytes : {size_t(1), size_t(100), 4 * kKiB - 1, 4 * kKiB, 4 * kKiB + 1, 8 * kKiB,
+                         64 * kKiB - 1, 64 * kKiB, 100 * kKiB, kMiB, kMiB + 1, 3 * kMiB,
+                         9 * kMiB + 5}) {
       const large::Block b = large::allocate(bytes, true);
       const std::string what = std::to_string(bytes) + " bytes, mode " + std::to_string(int(mode));
       ASSERT_NE(b.data, nullptr) << what;
@@ -164,12 +165,21 @@ TEST(LargeBuffers, CountersAddWhatIsHandedOut) {
   const large::Counters before = large::counters();
   const large::Block a = large::allocate(3 * kMiB, true), b = large::allocate(70 * kKiB, false);
   const large::Block small = large::allocate(1000, false);  // the heap: not counted
+  // A thread's scratch is not a frame's allocation: not counted either.
+  const large::Block scratch = large::allocate(70 * kKiB, true, large::Accounting::Scratch);
+  const large::Block own = large::allocate(3 * kMiB, true, large::Accounting::Scratch);
   const large::Counters after = large::counters();
   EXPECT_EQ(after.blocks - before.blocks, 2u);
   EXPECT_EQ(after.bytes - before.bytes, a.bytes + b.bytes);
-  large::release(a.data);
-  large::release(b.data);
-  large::release(small.data);
+  EXPECT_LE(after.fresh_bytes - before.fresh_bytes, a.bytes + b.bytes);
+  EXPECT_GE(scratch.bytes, 70 * kKiB);
+  EXPECT_GE(own.bytes, 3 * kMiB);
+  for (const large::Block& x : {a, b, small, scratch, own}) large::release(x.data);
+  // A LargeArray made for scratch grows without counting.
+  const large::Counters before_array = large::counters();
+  LargeArray<float> array(large::Accounting::Scratch);
+  array.resize(100000);
+  EXPECT_EQ(large::counters().bytes, before_array.bytes);
 }
 
 // Runs under TSan (.ci/sanitizers): a first touch split over an arena's
