@@ -217,6 +217,14 @@ Block allocate(size_t bytes, bool touch, Accounting accounting) {
   return block;
 }
 
+void* allocateOrNull(size_t bytes, Accounting accounting) noexcept {
+  try {
+    return allocate(bytes, /*touch=*/false, accounting).data;
+  } catch (const std::bad_alloc&) {
+    return nullptr;
+  }
+}
+
 void release(void* data) {
   if (!data) return;
   Allocator& a = allocator();

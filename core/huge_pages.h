@@ -72,6 +72,9 @@ enum class Accounting { Frame, Scratch };
 // first touched here, in parallel above a few MiB: that is when the kernel
 // faults it in. Throws std::bad_alloc when the memory cannot be had.
 Block allocate(size_t bytes, bool touch, Accounting accounting = Accounting::Frame);
+// allocate(bytes, false, accounting)'s memory, or null where it throws: for
+// C libraries' allocation hooks (stb_image, zlib), which expect null.
+void* allocateOrNull(size_t bytes, Accounting accounting = Accounting::Frame) noexcept;
 // Frees a block of allocate() (null: nothing). Safe from any thread.
 void release(void* data);
 

@@ -79,6 +79,16 @@ class LargeArray {
   const T* begin() const { return data_; }
   const T* end() const { return data_ + size_; }
 
+  // Takes over n elements at `data`, a block of large::allocate (or
+  // allocateOrNull) of at least n elements: what a C library handed back
+  // from the allocator's hooks, kept without a copy.
+  void adopt(T* data, size_t n) {
+    large::release(data_);
+    data_ = data;
+    size_ = capacity_ = n;
+    zero_from_ = n;  // its contents are the library's
+  }
+
   // Keeps the capacity.
   void clear() { size_ = 0; }
 

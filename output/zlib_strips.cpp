@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <new>
 
 #include "core/huge_pages.h"
 #include "core/large_array.h"
@@ -56,13 +55,7 @@ class Deflater {
   // huge pages (core/huge_pages.h): from malloc they were ~130 page faults
   // per thread and PNG, 12-15 us each on this VM.
   static voidpf allocateState(voidpf, uInt items, uInt size) {
-    try {
-      return large::allocate(std::size_t(items) * size, /*touch=*/false,
-                             large::Accounting::Scratch)
-          .data;
-    } catch (const std::bad_alloc&) {
-      return Z_NULL;
-    }
+    return large::allocateOrNull(std::size_t(items) * size, large::Accounting::Scratch);
   }
   static void releaseState(voidpf, voidpf address) { large::release(address); }
 

@@ -4,7 +4,6 @@
 #include <climits>
 #include <cstring>
 #include <memory>
-#include <new>
 
 #include "core/huge_pages.h"
 
@@ -15,21 +14,13 @@ namespace {
 // PNG's inflated rows) from the large-buffer allocator: a 2048^2 texture is
 // 16 MiB, which malloc maps in 4 KiB pages, 4,096 page faults each (tens of
 // microseconds apiece on a VM); in huge pages, eight.
-void* stbiAllocate(size_t bytes) noexcept {
-  try {
-    return large::allocate(bytes, /*touch=*/false).data;
-  } catch (const std::bad_alloc&) {
-    return nullptr;  // stb_image reports "out of memory"
-  }
-}
-
-void stbiRelease(void* data) noexcept { large::release(data); }
-
+// (Null on failure: stb_image reports "out of memory".) Its decoded pixels
+// are adopted by DecodedImage::rgba without a copy.
 void* stbiReallocate(void* data, size_t old_bytes, size_t new_bytes) noexcept {
-  void* grown = stbiAllocate(new_bytes);
+  void* grown = large::allocateOrNull(new_bytes);
   if (grown != nullptr && data != nullptr) {
     std::memcpy(grown, data, std::min(old_bytes, new_bytes));
-    stbiRelease(data);
+    large::release(data);
   }
   return grown;  // null: `data` is still the caller's
 }
@@ -37,8 +28,8 @@ void* stbiReallocate(void* data, size_t old_bytes, size_t new_bytes) noexcept {
 }  // namespace
 }  // namespace tessera
 
-#define STBI_MALLOC(bytes) ::tessera::stbiAllocate(bytes)
-#define STBI_FREE(data) ::tessera::stbiRelease(data)
+#define STBI_MALLOC(bytes) ::tessera::large::allocateOrNull(bytes)
+#define STBI_FREE(data) ::tessera::large::release(data)
 #define STBI_REALLOC_SIZED(data, old_bytes, new_bytes) \
   ::tessera::stbiReallocate(data, old_bytes, new_bytes)
 // stb_image's functions are kept private to this file (STB_IMAGE_STATIC), so
@@ -87,8 +78,7 @@ Expected<DecodedImage> decodeImage(const uint8_t* bytes, size_t size, uint64_t m
   out.width = w;
   out.height = h;
   out.channels = channels;
-  out.rgba.resizeForOverwrite(size_t(w) * size_t(h) * 4);
-  std::memcpy(out.rgba.data(), pixels.get(), out.rgba.size());
+  out.rgba.adopt(pixels.release(), size_t(w) * size_t(h) * 4);
   return out;
 }
 

@@ -182,6 +182,25 @@ TEST(LargeBuffers, CountersAddWhatIsHandedOut) {
   EXPECT_EQ(large::counters().bytes, before_array.bytes);
 }
 
+// allocateOrNull, for C libraries' hooks: null instead of throwing, and a
+// LargeArray adopts what it returned without a copy, freeing it when done.
+TEST(LargeBuffers, AllocateOrNullAndAdoptHandOverBlocks) {
+  EXPECT_EQ(large::allocateOrNull(size_t(1) << 62), nullptr);  // no such mapping
+  const uint64_t mapped = large::mappedBytes();
+  {
+    auto* p = static_cast<float*>(large::allocateOrNull(3 * kMiB));
+    ASSERT_NE(p, nullptr);
+    for (size_t i = 0; i < 1000; ++i) p[i] = float(i);
+    LargeArray<float> adopted;
+    adopted.adopt(p, 1000);
+    EXPECT_EQ(adopted.data(), p);
+    EXPECT_EQ(adopted.size(), 1000u);
+    EXPECT_EQ(adopted[999], 999.0f);
+    EXPECT_GE(large::mappedBytes(), mapped + 3 * kMiB);
+  }
+  EXPECT_EQ(large::mappedBytes(), mapped) << "the adopted block was not freed";
+}
+
 // Runs under TSan (.ci/sanitizers): a first touch split over an arena's
 // threads while other threads allocate and free.
 TEST(LargeBuffers, ParallelFirstTouchKeepsContentsAndIsThreadSafe) {
