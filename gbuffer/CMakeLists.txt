@@ -9,6 +9,7 @@ target_sources(tessera_gbuffer PRIVATE
   raster_tile_scalar.cpp
   resolve.cpp
   setup.cpp
+  setup_store.cpp
   surface_coefficients.cpp
 )
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -62,14 +63,18 @@ void snapVertices(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes
 }
 
 void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& planes,
-              const TileDivider& div, const BinnedFrame& frame, size_t first, size_t last,
-              ChunkBins& bins, BinStats& stats) {
+              const TileDivider& div, const BinnedFrame& frame, SetupStore& store,
+              size_t first, size_t last, ChunkBins& bins, BinStats& stats) {
   const uint8_t* const codes = frame.vertex_codes.data();
   const SnappedVertex* const snapped = frame.snapped.data();
   const size_t tiles = size_t(grid.tileCount());
   const uint32_t tiles_x = uint32_t(grid.tiles_x);
-  bins.setups.clear();  // keeps its capacity: a reused frame allocates nothing here
-  bins.setups.reserve(last - first);
+  // The chunk's setups, made here (in cache for pass 2), then copied to the
+  // store: the thread's own, kept from chunk to chunk and frame to frame.
+  thread_local LargeArray<TriangleSetup> setups_made(large::Accounting::Scratch);
+  LargeArray<TriangleSetup>& made = setups_made;
+  made.clear();
+  made.reserve(last - first);
   // count[t] of tile t lives in tile_offsets[t + 2]: after the prefix sum
   // tile_offsets[t + 1] is where tile t starts, the write cursor of pass 2,
   // which leaves it where tile t ends, i.e. where tile t + 1 starts.
@@ -101,7 +106,7 @@ void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& pl
         continue;
       }
       ++stats.triangles_drawn;
-      bins.setups.push_back(s);
+      made.push_back(s);
       const TileSpan span = tileSpan(s, div);
       if (span.x0 == span.x1 && span.y0 == span.y1) {  // most triangles: one tile
         ++count[span.y0 * tiles_x + span.x0];
@@ -127,7 +132,7 @@ void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& pl
       last_result = setupTriangle(fan, grid.width, grid.height, cull, uint32_t(prim), s);
       if (last_result != SetupResult::Ok) continue;
       drawn = true;
-      bins.setups.push_back(s);
+      made.push_back(s);
       const TileSpan span = tileSpan(s, div);
       for (uint32_t ty = span.y0; ty <= span.y1; ++ty)
         for (uint32_t tx = span.x0; tx <= span.x1; ++tx) ++count[ty * tiles_x + tx];
@@ -153,13 +158,24 @@ void binChunk(const FrameGeometry& g, const TileGrid& grid, const ClipPlanes& pl
   bins.entries.resizeForOverwrite(entry_count);  // every entry is written below
   uint32_t* const entries = bins.entries.data();
   uint32_t* const cursor = offsets + 1;
-  const uint32_t setup_count = uint32_t(bins.setups.size());
-  const TriangleSetup* const setups = bins.setups.data();
+  const uint32_t setup_count = uint32_t(made.size());
+  const TriangleSetup* const setups = made.data();
   for (uint32_t i = 0; i < setup_count; ++i) {
     const TileSpan span = tileSpan(setups[i], div);
     for (uint32_t ty = span.y0; ty <= span.y1; ++ty)
       for (uint32_t tx = span.x0; tx <= span.x1; ++tx) entries[cursor[ty * tiles_x + tx]++] = i;
   }
+
+  TriangleSetup* kept = store.claim(setup_count);
+  if (kept) {
+    bins.own_setups = LargeArray<TriangleSetup>();
+  } else {
+    bins.own_setups.resizeForOverwrite(setup_count);
+    kept = bins.own_setups.data();
+  }
+  if (setup_count) std::memcpy(static_cast<void*>(kept), setups, setup_count * sizeof(TriangleSetup));
+  bins.setups = kept;
+  bins.setup_count = setup_count;
 }
 
 }  // namespace
@@ -180,6 +196,9 @@ void binTriangles(const FrameGeometry& geometry, const TileGrid& grid, BinnedFra
     // Written for every vertex below (snapped where the code is 0): not cleared.
     frame.snapped.resizeForOverwrite(geometry.vertexCount());
     frame.vertex_codes.resizeForOverwrite(geometry.vertexCount());
+    // One setup per triangle unless clipped into a fan: enough for nearly
+    // every frame, and a scene that needed more once gets that from then on.
+    frame.setup_store.reset(prims);
   }
   // Per vertex first: no dependencies from one vertex to the next, so the
   // divisions and roundings overlap, and each is done once, not per use.
@@ -193,11 +212,15 @@ void binTriangles(const FrameGeometry& geometry, const TileGrid& grid, BinnedFra
     BusyScope busy(clock);
     const size_t first = c * kTrianglesPerChunk;
     const size_t last = std::min(prims, first + kTrianglesPerChunk);
-    binChunk(geometry, grid, planes, div, frame, first, last, frame.chunks[c],
-             frame.chunk_stats[c]);
+    binChunk(geometry, grid, planes, div, frame, frame.setup_store, first, last,
+             frame.chunks[c], frame.chunk_stats[c]);
   });
   BusyScope serial(clock);
   for (const BinStats& s : frame.chunk_stats) frame.stats.add(s);
+  // Some chunks found no room (clipped fans): the next frame of this scene
+  // gets room for all of them, allocated now so that it allocates nothing.
+  const size_t made = frame.setup_store.claimed();
+  if (made > frame.setup_store.capacity()) frame.setup_store.reserveForNext(made);
 }
 
 BinnedFrame binTriangles(const FrameGeometry& geometry, const TileGrid& grid, PassClock* clock) {

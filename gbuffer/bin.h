@@ -18,6 +18,7 @@
 #include "core/large_array.h"
 #include "gbuffer/frame_geometry.h"
 #include "gbuffer/setup.h"
+#include "gbuffer/setup_store.h"
 
 namespace tessera::raster {
 struct PassClock;
@@ -34,13 +35,16 @@ struct TileGrid {
   int tileCount() const { return tiles_x * tiles_y; }
 };
 
-// One chunk's bins: 76 B per set-up triangle plus 4 B per (triangle, tile).
-// LargeArrays (core/large_array.h): a chunk's 4096 setups (311 KB) come from
-// a huge-page slab, first touched by the task that bins the chunk.
+// One chunk's bins: 76 B per set-up triangle (in the frame's SetupStore)
+// plus 4 B per (triangle, tile).
 struct ChunkBins {
-  LargeArray<TriangleSetup> setups;   // in draw order
+  const TriangleSetup* setups = nullptr;  // setup_count of them, in draw order
+  uint32_t setup_count = 0;
   LargeArray<uint32_t> tile_offsets;  // tileCount() + 2 (the last is scratch): setups of
   LargeArray<uint32_t> entries;       //   tile t are entries[tile_offsets[t] .. tile_offsets[t+1])
+  // The setups when the store had no room left (a frame whose clipped fans
+  // outnumber its triangles, the first time); empty otherwise.
+  LargeArray<TriangleSetup> own_setups;
 };
 
 // What binning counted, per primitive.
@@ -58,6 +62,9 @@ struct BinStats {
 struct BinnedFrame {
   TileGrid grid;
   std::vector<ChunkBins> chunks;  // in draw order; each keeps its arrays' capacity
+  // Every chunk's setups: room for one per triangle, or for as many as the
+  // last frame made if more (gbuffer/setup_store.h).
+  SetupStore setup_store;
   BinStats stats;
   // Scratch, per vertex of the frame (13 B): snapVertex's result where the
   // vertex is inside every clip plane, and its outcode (kNonFiniteVertex

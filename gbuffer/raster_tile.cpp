@@ -173,7 +173,7 @@ uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer, Raster
     for (const ChunkBins& chunk : frame.chunks) {
       const uint32_t first = chunk.tile_offsets[tile], last = chunk.tile_offsets[tile + 1];
       if (first == last) continue;
-      fragments += rasterTrianglesKernel(isa, chunk.setups.data(), chunk.entries.data() + first,
+      fragments += rasterTrianglesKernel(isa, chunk.setups, chunk.entries.data() + first,
                                          last - first, rect, depth, visibility, gbuffer.width);
     }
     return fragments;
@@ -184,7 +184,7 @@ uint64_t rasterTile(const BinnedFrame& frame, int tile, GBuffer& gbuffer, Raster
   for (const ChunkBins& chunk : frame.chunks) {
     const uint32_t first = chunk.tile_offsets[tile], last = chunk.tile_offsets[tile + 1];
     const uint32_t* entries = chunk.entries.data();
-    const TriangleSetup* setups = chunk.setups.data();
+    const TriangleSetup* setups = chunk.setups;
     uint32_t k = first;
     while (k < last) {
       uint32_t run = k;

@@ -20,6 +20,7 @@
 #include <tessera/math.h>
 #include <tessera/renderer.h>
 #include <tessera/scene.h>
+#include "core/huge_pages.h"
 #include "gbuffer/bin.h"
 #include "gbuffer/clip.h"
 #include "gbuffer/frame_geometry.h"
@@ -855,6 +856,43 @@ TEST(RasterBinning, ReusedArenaBinsLikeAFreshOne) {
     ExpectSameBins(TileLists(fresh), TileLists(arena),
                    "tile " + std::to_string(f.grid.tile_size));
   }
+}
+
+// Floors under the camera, each from behind it to far ahead and wider than
+// the guard band: every triangle is clipped into a fan of several pieces,
+// so the frame makes more setups than it has triangles and the setup store
+// (room for one a triangle) runs out. The chunks left without room keep
+// their own; the next frame of the scene finds room for all of them.
+TEST(RasterBinning, ClippedFansBeyondTheSetupStoreBinLikeTheReference) {
+  constexpr int kW = 160, kH = 90;
+  Scene scene = MakeScene();
+  for (int i = 0; i < 2500; ++i) {  // 5000 triangles: two chunks
+    const float y = -0.5f - 0.001f * float(i);
+    AddQuad(scene.meshes[0],
+            Vec3(-1000.0f, y, 5.0f), Vec3(1000.0f, y, 5.0f), Vec3(1000.0f, y, -60.0f),
+            Vec3(-1000.0f, y, -60.0f));
+  }
+  const FrameGeometry g = GeometryOf(scene, kW, kH);
+  const raster::TileGrid grid(kW, kH, 32);
+  const std::vector<std::vector<BinnedSetup>> want = ReferenceBins(g, grid);
+
+  raster::BinnedFrame frame;
+  raster::binTriangles(g, grid, frame);
+  size_t setups = 0, kept_apart = 0;
+  for (const raster::ChunkBins& c : frame.chunks) {
+    setups += c.setup_count;
+    if (!c.own_setups.empty()) kept_apart += c.setup_count;
+  }
+  EXPECT_EQ(frame.stats.triangles_clipped, g.primitiveCount());
+  EXPECT_GT(setups, g.primitiveCount());  // the fans outnumber the triangles
+  EXPECT_GT(kept_apart, 0u);              // so some chunk found the store full
+  ExpectSameBins(want, TileLists(frame), "first frame");
+
+  const large::Counters before = large::counters();
+  raster::binTriangles(g, grid, frame);
+  EXPECT_EQ(large::counters().bytes, before.bytes);  // the room was made for it
+  for (const raster::ChunkBins& c : frame.chunks) EXPECT_TRUE(c.own_setups.empty());
+  ExpectSameBins(want, TileLists(frame), "second frame");
 }
 
 TEST(RasterBinning, FastRoundingEqualsLlround) {
