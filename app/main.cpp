@@ -12,10 +12,13 @@
 #include <cstdio>
 #include <exception>
 #include <map>
+#include <memory>
 #include <new>
 #include <optional>
 #include <set>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include <tbb/task_arena.h>
@@ -269,55 +272,119 @@ int runRender(const tessera::cli::RenderOptions& options) {
   size_t done = 0;
   bool first_render = true;
 
+  // What a frame's messages and JSON lines say about it.
+  struct FrameInfo {
+    Job job;
+    FrameOutputs outputs;
+    std::string counter;  // "[i/n]"
+  };
+  auto frameJson = [&](const FrameInfo& f, const char* status) {
+    std::string s = "{\"frame\":" + (f.job.frame ? std::to_string(*f.job.frame) : "null");
+    s += ",\"time\":" + (f.job.time ? cli::jsonNumber(*f.job.time) : "null");
+    s += ",\"status\":\"" + std::string(status) + "\",\"outputs\":[";
+    bool comma = false;
+    for (const fs::path& p : f.outputs.all()) {
+      if (comma) s += ',';
+      s += jsonString(p);
+      comma = true;
+    }
+    return s + "]";
+  };
+  // A failed frame: stop here (false), or note it and go on
+  // (--continue-on-error: true).
+  auto frameFailed = [&](const FrameInfo& f, Error e) -> bool {
+    if (sequence) e.message += " (" + frameLabel(f.job) + ")";
+    jsonl.write(frameJson(f, "failed") + ",\"error\":" + jsonString(e.message) +
+                ",\"exit_code\":" + std::to_string(int(e.kind)) + "}");
+    failures.push_back({f.job.frame.value_or(0), e});
+    if (options.continue_on_error && sequence) {
+      std::fprintf(stderr, "tessera: %s%s\n", e.message.c_str(), flagHint(e).c_str());
+      return true;
+    }
+    return false;
+  };
+
+  // A frame whose files are written, being put in place. In a sequence that
+  // is done on a thread of its own while the next frame renders: syncing
+  // the files and renaming them waits on the disk (~25 ms of a 1080p EXR's
+  // ~55 ms here), and the render need not wait for it.
+  struct Publishing {
+    FrameInfo info;
+    std::unique_ptr<PendingFiles> pending;
+    RenderStats stats;
+    StageTimings timings;
+    DisplayStats display;
+    Clock::time_point t_frame;
+    Status written;  // the outcome, once done
+    std::string stats_json;
+    std::thread thread;
+    ~Publishing() {  // an exception on the way out (bad_alloc) waits for it too
+      if (thread.joinable()) thread.join();
+    }
+  };
+  std::unique_ptr<Publishing> publishing;
+  // Syncs and renames the frame's files, then writes its stats file.
+  auto publish = [&](Publishing& p) {
+    try {
+      const auto t_publish = Clock::now();
+      p.written = p.pending->publish();
+      p.timings.write += msSince(t_publish);
+      p.timings.total = msSince(p.t_frame) + p.timings.load;
+      if (!p.written) return;
+      p.stats_json = statsJson(p.stats, p.timings, options.scene.string(), &p.display);
+      if (options.stats) {
+        const size_t stats_index = p.info.outputs.others.size() - (options.heatmap ? 2 : 1);
+        p.written = writeStatsJson(p.info.outputs.others[stats_index], p.stats_json);
+      }
+    } catch (const std::bad_alloc&) {
+      p.written = makeError(ErrorKind::Resource, "out of memory while writing the frame's files");
+    }
+  };
+  // Waits for the frame being put in place, if any, and reports it: false
+  // when its failure ends the run (failures.back() says why).
+  auto settle = [&]() -> bool {
+    if (!publishing) return true;
+    const std::unique_ptr<Publishing> p = std::move(publishing);
+    if (p->thread.joinable()) p->thread.join();
+    if (!p->written) return frameFailed(p->info, p->written.error());
+    ++done;
+    if (!options.quiet && sequence)
+      std::fprintf(stderr, "%s %s t=%gs: %.1f ms, wrote %s\n", frameLabel(p->info.job).c_str(),
+                   p->info.counter.c_str(), p->info.job.time.value_or(0.0), p->timings.total,
+                   p->info.outputs.exrs.front().c_str());
+    jsonl.write(frameJson(p->info, "rendered") + ",\"stats\":" + cli::compactJson(p->stats_json) +
+                "}");
+    return true;
+  };
+  // Only a sequence has a next frame to overlap; a single frame syncs its
+  // EXR on the EXR writer's thread while the PNG encodes (SyncInWriter).
+  // No two frames share a file (--frames refuses a frame listed twice), so
+  // a frame never writes what the one before is still putting in place.
+  const bool overlap_publish = jobs.size() > 1;
+
   for (size_t index = 0; index < jobs.size(); ++index) {
     if (cli::stopSignal() != 0) break;
     const Job& job = jobs[index];
     const auto t_frame = Clock::now();
-    const FrameOutputs outputs = frameOutputs(options, job);
-    const std::string counter = "[" + std::to_string(index + 1) + "/" +
-                                std::to_string(jobs.size()) + "]";
-    auto outputsJson = [&] {
-      std::string s = "[";
-      for (const fs::path& p : outputs.all()) {
-        if (s.size() > 1) s += ',';
-        s += jsonString(p);
-      }
-      return s + "]";
-    };
-    auto frameJson = [&](const char* status) {
-      std::string s = "{\"frame\":" + (job.frame ? std::to_string(*job.frame) : "null");
-      s += ",\"time\":" + (job.time ? cli::jsonNumber(*job.time) : "null");
-      s += ",\"status\":\"" + std::string(status) + "\",\"outputs\":" + outputsJson();
-      return s;
-    };
+    FrameInfo info{job, frameOutputs(options, job),
+                   "[" + std::to_string(index + 1) + "/" + std::to_string(jobs.size()) + "]"};
+    const FrameOutputs& outputs = info.outputs;
 
     if (options.skip_existing) {
       std::string why;
       if (outputsComplete(options, outputs, why)) {
+        if (!settle()) return fail(failures.back().error);
         ++done;
         if (!options.quiet && sequence)
           std::fprintf(stderr, "%s %s: skipped, %s exists\n", frameLabel(job).c_str(),
-                       counter.c_str(), outputs.exrs.front().c_str());
-        jsonl.write(frameJson("skipped") + "}");
+                       info.counter.c_str(), outputs.exrs.front().c_str());
+        jsonl.write(frameJson(info, "skipped") + "}");
         continue;
       }
       if (!why.empty() && !options.quiet)
         std::fprintf(stderr, "%s %s: rendering again: %s\n", frameLabel(job).c_str(),
-                     counter.c_str(), why.c_str());
+                     info.counter.c_str(), why.c_str());
     }
-
-    // A failed frame: stop here, or note it and go on (--continue-on-error).
-    auto frameFailed = [&](Error e) -> bool {
-      if (sequence) e.message += " (" + frameLabel(job) + ")";
-      jsonl.write(frameJson("failed") + ",\"error\":" + jsonString(e.message) +
-                  ",\"exit_code\":" + std::to_string(int(e.kind)) + "}");
-      failures.push_back({job.frame.value_or(0), e});
-      if (options.continue_on_error && sequence) {
-        std::fprintf(stderr, "tessera: %s%s\n", e.message.c_str(), flagHint(e).c_str());
-        return true;
-      }
-      return false;
-    };
 
     // Every file of the frame can be written (a frame writes all or none
     // of its files, short of a full disk).
@@ -326,7 +393,8 @@ int runRender(const tessera::cli::RenderOptions& options) {
       if (writable) writable = checkOutputPath(p);
     }
     if (!writable) {
-      if (frameFailed(writable.error())) continue;
+      if (!settle()) return fail(failures.back().error);
+      if (frameFailed(info, writable.error())) continue;
       return fail(failures.back().error);
     }
 
@@ -334,12 +402,13 @@ int runRender(const tessera::cli::RenderOptions& options) {
     StageTimings timings;
     timings.load = first_render ? load_ms : 0.0;
     first_render = false;
-    if (Status s = renderer.render(loaded->scene, settings, *frame,
-                                   {&progress, &cli::stopFlag()});
-        !s) {
-      if (s.error().kind == ErrorKind::Cancelled && cli::stopSignal() != 0) break;
-      if (frameFailed(makeError(s.error().kind,
-                                options.scene.string() + ": " + s.error().message)))
+    const Status rendered =
+        renderer.render(loaded->scene, settings, *frame, {&progress, &cli::stopFlag()});
+    if (!rendered) {
+      if (!settle()) return fail(failures.back().error);  // reported before this one
+      if (rendered.error().kind == ErrorKind::Cancelled && cli::stopSignal() != 0) break;
+      if (frameFailed(info, makeError(rendered.error().kind,
+                                      options.scene.string() + ": " + rendered.error().message)))
         continue;
       return fail(failures.back().error);
     }
@@ -373,9 +442,11 @@ int runRender(const tessera::cli::RenderOptions& options) {
     // (PendingFiles). The EXRs are written on a thread of their own while
     // this one encodes the PNGs: the EXR writer mostly waits on the kernel
     // and the disk (copying 33 MB and syncing it), the PNG encoder computes.
-    PendingFiles pending;
-    exr_options.exr.pending = &pending;
-    png_options.pending = &pending;
+    auto pending = std::make_unique<PendingFiles>(overlap_publish
+                                                      ? PendingFiles::When::SyncOnPublish
+                                                      : PendingFiles::When::SyncInWriter);
+    exr_options.exr.pending = pending.get();
+    png_options.pending = pending.get();
     t0 = Clock::now();
     Status exr_written;
     auto writeExrs = [&] {
@@ -401,32 +472,38 @@ int runRender(const tessera::cli::RenderOptions& options) {
       timings.write_png = msSince(t_png);
       return pngs;
     });
-    Status written = !exr_written ? exr_written : png_written;
-    if (written) written = pending.publish();
+    const Status written = !exr_written ? exr_written : png_written;
     timings.write = msSince(t0);
-    timings.total = msSince(t_frame) + timings.load;
-    std::string stats_json;
-    if (written) {
-      const DisplayStats display_stats{display.exposure, options.auto_exposure,
-                                       std::string(tonemapName(display.tonemap)), display.bits};
-      stats_json = statsJson(frame->stats, timings, options.scene.string(), &display_stats);
-      if (options.stats) {
-        const size_t stats_index = outputs.others.size() - (options.heatmap ? 2 : 1);
-        written = writeStatsJson(outputs.others[stats_index], stats_json);
-      }
-    }
-    if (!written) {
-      if (frameFailed(written.error())) continue;
+    // The previous frame went in place while this one rendered and was
+    // written (on a disk that takes ~40 ms for an EXR, those overlap too):
+    // reported before this one.
+    if (!settle()) return fail(failures.back().error);
+    if (!written) {  // `pending` removes the files written
+      if (frameFailed(info, written.error())) continue;
       return fail(failures.back().error);
     }
-    ++done;
-    if (!options.quiet && sequence)
-      std::fprintf(stderr, "%s %s t=%gs: %.1f ms, wrote %s\n", frameLabel(job).c_str(),
-                   counter.c_str(), job.time.value_or(0.0), timings.total,
-                   outputs.exrs.front().c_str());
-    jsonl.write(frameJson("rendered") + ",\"stats\":" + cli::compactJson(stats_json) + "}");
-  }
 
+    publishing = std::make_unique<Publishing>();
+    Publishing& p = *publishing;
+    p.info = std::move(info);
+    p.pending = std::move(pending);
+    p.stats = frame->stats;
+    p.timings = timings;
+    p.display = DisplayStats{display.exposure, options.auto_exposure,
+                             std::string(tonemapName(display.tonemap)), display.bits};
+    p.t_frame = t_frame;
+    if (overlap_publish) {
+      try {
+        p.thread = std::thread([&publish, &p] { publish(p); });
+      } catch (const std::system_error&) {
+        publish(p);  // no thread to be had: here, now
+      }
+    } else {
+      publish(p);
+    }
+  }
+  // The last frame (or the one written before a stop) goes in place.
+  if (!settle()) return fail(failures.back().error);
   if (const int sig = cli::stopSignal(); sig != 0) {
     std::fprintf(stderr, "tessera: stopped by %s after %zu of %zu frames; temporary files "
                  "removed\n", sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal",

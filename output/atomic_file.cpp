@@ -233,7 +233,9 @@ void AtomicFile::startWriteback(uint64_t from, uint64_t to) {
 
 Status commitOrDefer(AtomicFile&& file, PendingFiles* pending) {
   if (pending == nullptr) return file.commit();
-  if (Status s = file.finish(); !s) return s;
+  if (pending->sync() == PendingFiles::When::SyncInWriter) {
+    if (Status s = file.finish(); !s) return s;
+  }
   pending->add(std::move(file));
   return {};
 }

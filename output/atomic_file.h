@@ -53,6 +53,8 @@ class AtomicFile {
   // publish() renames a finished file into place (and syncs its folder).
   Status finish();
   Status publish();
+  // Whether finish() was called (and succeeded: a failed one removed the file).
+  bool finished() const { return stream_ == nullptr; }
 
   // Hands the bytes written so far to the kernel and starts writing the
   // range [from, to) of the file to disk, so that the fsync in finish()
@@ -76,7 +78,8 @@ class AtomicFile {
 };
 
 // The end of every writer: commit() the file, or, with `pending`, finish()
-// it and leave it there to be published with the frame's other files.
+// it (unless the pending files sync on publish) and leave it there to be
+// published with the frame's other files.
 Status commitOrDefer(AtomicFile&& file, PendingFiles* pending);
 
 }  // namespace tessera

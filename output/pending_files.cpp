@@ -13,7 +13,7 @@ struct PendingFiles::Files {
   std::vector<AtomicFile> files;
 };
 
-PendingFiles::PendingFiles() : files_(std::make_unique<Files>()) {}
+PendingFiles::PendingFiles(When sync) : files_(std::make_unique<Files>()), sync_(sync) {}
 PendingFiles::~PendingFiles() = default;  // each unpublished AtomicFile removes its file
 
 void PendingFiles::add(AtomicFile&& file) {
@@ -31,6 +31,13 @@ Status PendingFiles::publish() {
   {
     std::lock_guard<std::mutex> lock(files_->mutex);
     files.swap(files_->files);
+  }
+  // Every file synced before any is renamed: a frame replaces all of its
+  // files or none.
+  for (AtomicFile& file : files) {
+    if (!file.finished()) {
+      if (Status s = file.finish(); !s) return s;  // all are removed with `files`
+    }
   }
   for (AtomicFile& file : files) {
     if (Status s = file.publish(); !s) return s;  // the rest are removed with `files`

@@ -174,6 +174,38 @@ TEST_F(PendingFilesTest, WritersOnSeveralThreadsShareOne) {
   EXPECT_EQ(temporaries(dir_), 0u);
 }
 
+// SyncOnPublish: the writers hand their bytes to the kernel and leave the
+// syncing to publish(), which may run on another thread (the CLI renders
+// the next frame of a sequence meanwhile).
+TEST_F(PendingFilesTest, SyncOnPublishPutsTheSameFilesInPlaceFromAnotherThread) {
+  const Planes planes(700, 500, 5);
+  const fs::path exr = dir_ / "c.exr", png = dir_ / "c.png";
+  put(exr, "old exr");
+  put(png, "old png");
+  PendingFiles pending(PendingFiles::When::SyncOnPublish);
+  ASSERT_TRUE(planes.exr(exr, &pending));
+  ASSERT_TRUE(planes.png(png, &pending));
+  EXPECT_EQ(contents(exr), "old exr");
+  EXPECT_EQ(contents(png), "old png");
+  EXPECT_EQ(temporaries(dir_), 2u);
+  Status published;
+  std::thread([&] { published = pending.publish(); }).join();
+  ASSERT_TRUE(published) << published.error().message;
+  EXPECT_EQ(temporaries(dir_), 0u);
+  ASSERT_TRUE(planes.exr(dir_ / "now.exr", nullptr));
+  ASSERT_TRUE(planes.png(dir_ / "now.png", nullptr));
+  EXPECT_EQ(contents(exr), contents(dir_ / "now.exr"));
+  EXPECT_EQ(contents(png), contents(dir_ / "now.png"));
+
+  {  // never published: the open, unsynced files are removed
+    PendingFiles unpublished(PendingFiles::When::SyncOnPublish);
+    ASSERT_TRUE(planes.png(dir_ / "d.png", &unpublished));
+    EXPECT_EQ(temporaries(dir_), 1u);
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "d.png"));
+  EXPECT_EQ(temporaries(dir_), 0u);
+}
+
 // The CLI: a frame whose PNG cannot be written leaves its EXR as it was
 // (written one after the other, the EXR used to be replaced already).
 class PendingFilesCli : public frames_test::CliFolder {};
@@ -197,6 +229,59 @@ TEST_F(PendingFilesCli, AFrameWhosePngFailsKeepsItsOldExr) {
   EXPECT_EQ(contents(exr), "old exr");
   EXPECT_EQ(old_png, "old");
   EXPECT_EQ(tiny_temporaries, 0u);
+  EXPECT_FALSE(anyTemporary());
+}
+
+// A sequence puts each frame in place while the next one renders: a frame
+// that then fails (no room for its PNG) is still reported after the frame
+// before it, which is in place, and leaves no temporary file. A small PNG
+// stays in the writer's buffer until the frame's files are synced (the
+// failure comes on the thread that puts them in place); a larger one fails
+// as it is written.
+TEST_F(PendingFilesCli, ASequenceFrameThatFailsAfterItsPredecessorIsReportedInOrder) {
+  const struct {
+    int width, height;
+    const char* tmpfs;
+    size_t filler;  // bytes: what is left is room for the first frame's PNG alone
+  } cases[] = {{48, 27, "size=8k", 4096}, {160, 90, "size=32k", 16384}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE(std::to_string(c.width) + "x" + std::to_string(c.height));
+    const fs::path tiny = dir_ / ("tiny" + std::to_string(c.width));
+    fs::create_directories(tiny);
+    if (::mount("tmpfs", tiny.c_str(), "tmpfs", 0, c.tmpfs) != 0)
+      GTEST_SKIP() << "cannot mount a tmpfs here: " << std::strerror(errno);
+    put(tiny / "filler", std::string(c.filler, 'x'));
+    const std::string stem = "s" + std::to_string(c.width);
+    const frames_test::CliRun r =
+        run(std::string("render ") + frames_test::kRoom + " --width " + std::to_string(c.width) +
+            " --height " + std::to_string(c.height) + " --frames 1-3 --continue-on-error -o '" +
+            path(stem + ".####.exr") + "' --png '" + (tiny / (stem + ".####.png")).string() +
+            "' --stats-jsonl '" + path(stem + ".jsonl") + "' --quiet");
+    const bool first_png = fs::exists(tiny / (stem + ".0001.png"));
+    const bool later_pngs =
+        fs::exists(tiny / (stem + ".0002.png")) || fs::exists(tiny / (stem + ".0003.png"));
+    const size_t tiny_temporaries = temporaries(tiny);
+    ::umount(tiny.c_str());
+    EXPECT_EQ(r.code, 4) << r.err;
+    EXPECT_TRUE(first_png);
+    EXPECT_FALSE(later_pngs);
+    EXPECT_EQ(tiny_temporaries, 0u);
+    EXPECT_TRUE(fs::exists(path(stem + ".0001.exr")));
+    EXPECT_FALSE(fs::exists(path(stem + ".0002.exr")));  // a frame writes all its files or none
+    std::istringstream lines(contents(path(stem + ".jsonl")));
+    std::vector<std::string> statuses;
+    for (std::string line; std::getline(lines, line);)
+      statuses.push_back(line.substr(0, line.find(",\"outputs\"")));
+    ASSERT_EQ(statuses.size(), 3u) << contents(path(stem + ".jsonl"));
+    EXPECT_NE(statuses[0].find("\"frame\":1,"), std::string::npos) << statuses[0];
+    EXPECT_NE(statuses[0].find("rendered"), std::string::npos) << statuses[0];
+    for (int i : {1, 2}) {
+      EXPECT_NE(statuses[size_t(i)].find("\"frame\":" + std::to_string(i + 1) + ","),
+                std::string::npos)
+          << statuses[size_t(i)];
+      EXPECT_NE(statuses[size_t(i)].find("failed"), std::string::npos) << statuses[size_t(i)];
+    }
+  }
   EXPECT_FALSE(anyTemporary());
 }
 

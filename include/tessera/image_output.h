@@ -82,23 +82,34 @@ class AtomicFile;  // output/atomic_file.h
 // renames them all, in the order they were added. Destroyed unpublished
 // (a later write failed), it removes them and every target keeps what it
 // held. Writers on several threads may add to one at once.
+//
+// With When::SyncOnPublish the writers leave their files written but not
+// yet synced (their bytes handed to the kernel, the disk writing them), and
+// publish() syncs every file before it renames any: the wait for the disk
+// then comes in publish(), which a caller can run on another thread while
+// it goes on (the CLI renders the next frame of a sequence meanwhile).
 class PendingFiles {
  public:
-  PendingFiles();
+  enum class When { SyncInWriter, SyncOnPublish };
+  explicit PendingFiles(When sync = When::SyncInWriter);
   ~PendingFiles();
   PendingFiles(const PendingFiles&) = delete;
   PendingFiles& operator=(const PendingFiles&) = delete;
 
-  // Renames every file into place. A failure (which names the file) stops
+  // Syncs the files not synced yet (a failure, which names the file, then
+  // removes them all and every target keeps what it held), then renames
+  // every file into place. A failed rename (which names the file) stops
   // there: the files before it are in place, the rest are removed.
   Status publish();
   size_t size() const;
+  When sync() const { return sync_; }
 
  private:
   friend Status commitOrDefer(AtomicFile&& file, PendingFiles* pending);
   void add(AtomicFile&& file);
   struct Files;
   std::unique_ptr<Files> files_;
+  When sync_;
 };
 
 // How an EXR is written.
