@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include <tbb/task_arena.h>
 
@@ -278,6 +279,17 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
     frame.images[i].variant = settings.variants[i];
   if (!settings.light_count) frame.light_count = Plane<float>{};
 
+  // RenderSettings::image_takes_depth_planes: the planes the last such
+  // frame's image took go back to the G-buffer.
+  const bool image_takes_depth = settings.image_takes_depth_planes &&
+                                 settings.variants.size() == 1 &&
+                                 settings.variants[0] == ShadingVariant::Phong;
+  if (image_takes_depth && frame.gbuffer.depth.empty() && frame.gbuffer.view_depth.empty()) {
+    RgbaImage& image = frame.images[0].image;
+    frame.gbuffer.depth = std::move(image.r);
+    frame.gbuffer.view_depth = std::move(image.g);
+  }
+
   Status failure;
   // What this frame allocates (G-buffer, images, geometry, bins, lists): the
   // allocator's totals before and after.
@@ -345,6 +357,10 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
         st.light_list_builds = 1;
         st.lighting_ms += cull_clock.ms();
         prepared = true;
+        if (image_takes_depth) {  // read by the bounds, not by the shading
+          image.r = std::exchange(frame.gbuffer.depth, Plane<float>{});
+          image.g = std::exchange(frame.gbuffer.view_depth, Plane<float>{});
+        }
       }
       Plane<float>* count = settings.light_count && !counted ? &frame.light_count : nullptr;
       const LightingStats ls =

@@ -339,6 +339,49 @@ TEST(Renderer, FiftyFramesAt1080pKeepResidentMemoryFlat) {
   expectSameFrame(frame, freshRender(scene, s), "frame 50");
 }
 
+// RenderSettings::image_takes_depth_planes: the Phong image is the same,
+// written into the G-buffer's depth planes, which the frame then lacks; a
+// steady frame allocates nothing (the planes go back and forth), and with
+// another variant, or after the setting is dropped, the frame is whole again.
+TEST(Renderer, TheImageTakingTheDepthPlanesChangesNoPixel) {
+  Scene scene = loadRoom();
+  ASSERT_FALSE(scene.meshes.empty());
+  RenderSettings whole;
+  whole.width = 160;
+  whole.height = 90;
+  RenderSettings takes = whole;
+  takes.image_takes_depth_planes = true;
+  const Expected<Frame> want = render(scene, whole);
+  ASSERT_TRUE(want) << want.error().message;
+
+  Renderer renderer(2);
+  Frame frame;
+  for (int i = 0; i < 3; ++i) {
+    SCOPED_TRACE(i);
+    ASSERT_TRUE(renderer.render(scene, takes, frame).ok());
+    EXPECT_TRUE(frame.gbuffer.depth.empty());
+    EXPECT_TRUE(frame.gbuffer.view_depth.empty());
+    ASSERT_EQ(frame.images.size(), 1u);
+    const RgbaImage& got = frame.images[0].image;
+    const RgbaImage& ref = want->images[0].image;
+    EXPECT_TRUE(samePlane(got.r, ref.r) && samePlane(got.g, ref.g) && samePlane(got.b, ref.b) &&
+                samePlane(got.a, ref.a));
+    EXPECT_TRUE(samePlane(frame.gbuffer.visibility, want->gbuffer.visibility));
+    EXPECT_TRUE(samePlane3(frame.gbuffer.position, want->gbuffer.position));
+    if (i > 0) EXPECT_EQ(frame.stats.alloc_bytes, 0u);  // steady
+  }
+  // Dropped, or another variant beside Phong: the frame is whole.
+  ASSERT_TRUE(renderer.render(scene, whole, frame).ok());
+  expectSameFrame(frame, *want, "setting dropped");
+  RenderSettings two = takes;
+  two.variants = {ShadingVariant::Phong, ShadingVariant::Toon};
+  const Expected<Frame> want_two = render(scene, two);
+  ASSERT_TRUE(want_two) << want_two.error().message;
+  ASSERT_TRUE(renderer.render(scene, takes, frame).ok());
+  ASSERT_TRUE(renderer.render(scene, two, frame).ok());
+  expectSameFrame(frame, *want_two, "two variants");
+}
+
 }  // namespace
 }  // namespace tessera
 
