@@ -69,7 +69,22 @@ struct Mapping {
 
 // A range mapped zero-filled; in Huge mode 2 MiB aligned and madvised.
 // Null when the kernel refuses.
-Mapping mapRange(size_t length, PageMode mode) {
+// An own mapping's last huge page is asked for only when the block fills
+// more than this of it: a first write anywhere in a huge page faults in all
+// 2 MiB (1.5-3.3 ms where the host must supply the memory again, 130 us
+// where it need not), 4 KiB pages cost 10-20 us or 1-2 us each. A 2.06 MiB
+// vertex array's 64 KiB tail took a whole second huge page.
+constexpr size_t kHugeTailBytes = size_t(256) << 10;
+
+// Of an own mapping for `bytes`, the leading part given huge pages.
+size_t hugePart(size_t bytes, size_t length) {
+  const size_t whole = bytes / kHugePageBytes * kHugePageBytes;
+  return bytes - whole >= kHugeTailBytes ? length : whole;
+}
+
+// `huge` (a multiple of 2 MiB, at most length): the leading part marked for
+// huge pages; the rest keeps 4 KiB pages.
+Mapping mapRange(size_t length, PageMode mode, size_t huge) {
   if (mode == PageMode::Plain) {
     void* p = mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     return p == MAP_FAILED ? Mapping{nullptr, 0} : Mapping{p, length};
@@ -84,7 +99,7 @@ Mapping mapRange(size_t length, PageMode mode) {
   const uintptr_t end = start + over, used_end = aligned + length;
   if (end > used_end) munmap(reinterpret_cast<void*>(used_end), end - used_end);
   void* base = reinterpret_cast<void*>(aligned);
-  if (madvise(base, length, MADV_HUGEPAGE) != 0) {
+  if (huge > 0 && madvise(base, huge, MADV_HUGEPAGE) != 0) {
     // No huge pages for this process (a kernel without THP, a seccomp
     // filter): this mapping keeps 4 KiB pages, and so will later ones.
     g_mode.store(int(PageMode::Plain), std::memory_order_relaxed);
@@ -183,7 +198,7 @@ Block allocate(size_t bytes, bool touch, Accounting accounting) {
           const uintptr_t old = a.carve_slab;
           a.carve_slab = a.carve_next = a.carve_end = 0;
           if (old) a.dropIfEmpty(old);  // emptied while being carved
-          const Mapping m = mapRange(kSlabBytes, mode);
+          const Mapping m = mapRange(kSlabBytes, mode, kSlabBytes);
           if (!m.base) throw std::bad_alloc();
           a.mapped += m.length;
           a.carve_slab = reinterpret_cast<uintptr_t>(m.base);
@@ -201,7 +216,7 @@ Block allocate(size_t bytes, bool touch, Accounting accounting) {
       a.live[block.data] = BlockInfo{size, c, slab};
     } else {
       const size_t length = roundUp(bytes, mode == PageMode::Huge ? kHugePageBytes : kPage);
-      const Mapping m = mapRange(length, mode);
+      const Mapping m = mapRange(length, mode, hugePart(bytes, length));
       if (!m.base) throw std::bad_alloc();
       a.mapped += m.length;
       block = Block{m.base, m.length, true};

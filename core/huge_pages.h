@@ -17,7 +17,10 @@
 //                                slab whose blocks are all free (other than
 //                                the one being carved) is unmapped
 //   larger                       its own mapping, rounded up to 2 MiB,
-//                                unmapped when freed
+//                                unmapped when freed; its last 2 MiB keep
+//                                4 KiB pages when the block uses less than
+//                                256 KiB of them (a huge page is faulted in
+//                                whole at its first write)
 // Fresh memory is zero (it comes from mmap); a reused slab block is not, and
 // Block::zeroed says which, so no caller clears memory that is zero already.
 //

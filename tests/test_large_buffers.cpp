@@ -150,6 +150,31 @@ TEST(LargeBuffers, HugePagesAreAskedForUnlessForcedOff) {
   large::release(plain.data);
 }
 
+// An own mapping's last huge page only where the block uses 256 KiB of it
+// or more: a small tail is faulted in 4 KiB pages, not as a whole 2 MiB.
+TEST(LargeBuffers, ASmallTailKeepsSmallPages) {
+  PageModeGuard guard;
+  large::setPageMode(large::PageMode::Huge);
+  const large::Block small_tail = large::allocate(2 * kMiB + 64 * kKiB, true);
+  const large::Block large_tail = large::allocate(2 * kMiB + 512 * kKiB, true);
+  const char* const s = static_cast<const char*>(small_tail.data);
+  const char* const l = static_cast<const char*>(large_tail.data);
+  const std::string head = vmFlagsOf(s), tail = vmFlagsOf(s + 2 * kMiB);
+  const std::string whole_head = vmFlagsOf(l), whole_tail = vmFlagsOf(l + 2 * kMiB);
+  EXPECT_EQ(small_tail.bytes, 4 * kMiB);  // the mapping is still whole huge pages
+  EXPECT_TRUE(allZero(s, small_tail.bytes));
+  if (head.empty()) {
+    GTEST_SKIP() << "no /proc/self/smaps VmFlags here";
+  } else {
+    EXPECT_TRUE(hasFlag(head, "hg")) << head;
+    EXPECT_FALSE(hasFlag(tail, "hg")) << tail;
+    EXPECT_TRUE(hasFlag(whole_head, "hg")) << whole_head;
+    EXPECT_TRUE(hasFlag(whole_tail, "hg")) << whole_tail;
+  }
+  large::release(small_tail.data);
+  large::release(large_tail.data);
+}
+
 TEST(LargeBuffers, TheEnvironmentForcesTheFallback) {
   PageModeGuard guard;
   ASSERT_EQ(setenv("TESSERA_HUGE_PAGES", "0", 1), 0);
