@@ -280,6 +280,13 @@ int runRender(const tessera::cli::RenderOptions& options) {
     Job job;
     FrameOutputs outputs;
     std::string counter;  // "[i/n]"
+    // Its stderr lines (warnings, the exposure chosen), printed when it is
+    // reported: the frame before it may still be going in place.
+    std::vector<std::string> notes;
+  };
+  auto printNotes = [](FrameInfo& f) {
+    for (const std::string& line : f.notes) std::fprintf(stderr, "%s\n", line.c_str());
+    f.notes.clear();
   };
   auto frameJson = [&](const FrameInfo& f, const char* status) {
     std::string s = "{\"frame\":" + (f.job.frame ? std::to_string(*f.job.frame) : "null");
@@ -295,7 +302,8 @@ int runRender(const tessera::cli::RenderOptions& options) {
   };
   // A failed frame: stop here (false), or note it and go on
   // (--continue-on-error: true).
-  auto frameFailed = [&](const FrameInfo& f, Error e) -> bool {
+  auto frameFailed = [&](FrameInfo& f, Error e) -> bool {
+    printNotes(f);
     if (sequence) e.message += " (" + frameLabel(f.job) + ")";
     jsonl.write(frameJson(f, "failed") + ",\"error\":" + jsonString(e.message) +
                 ",\"exit_code\":" + std::to_string(int(e.kind)) + "}");
@@ -320,14 +328,14 @@ int runRender(const tessera::cli::RenderOptions& options) {
     Clock::time_point t_frame;
     Status written;  // the outcome, once done
     std::string stats_json;
+    std::exception_ptr exception;  // thrown while publishing: rethrown by settle()
     std::thread thread;
-    ~Publishing() {  // an exception on the way out (bad_alloc) waits for it too
+    ~Publishing() {  // an exception on the way out waits for the thread too
       if (thread.joinable()) thread.join();
     }
   };
-  std::unique_ptr<Publishing> publishing;
   // Syncs and renames the frame's files, then writes its stats file.
-  auto publish = [&](Publishing& p) {
+  const auto publish = [&options](Publishing& p) {
     try {
       const auto t_publish = Clock::now();
       p.written = p.pending->publish();
@@ -339,17 +347,20 @@ int runRender(const tessera::cli::RenderOptions& options) {
         const size_t stats_index = p.info.outputs.others.size() - (options.heatmap ? 2 : 1);
         p.written = writeStatsJson(p.info.outputs.others[stats_index], p.stats_json);
       }
-    } catch (const std::bad_alloc&) {
-      p.written = makeError(ErrorKind::Resource, "out of memory while writing the frame's files");
+    } catch (...) {  // out of memory, or a bug: main() reports it, as on this thread
+      p.exception = std::current_exception();
     }
   };
+  std::unique_ptr<Publishing> publishing;  // after `publish`: destroyed (joined) first
   // Waits for the frame being put in place, if any, and reports it: false
   // when its failure ends the run (failures.back() says why).
   auto settle = [&]() -> bool {
     if (!publishing) return true;
     const std::unique_ptr<Publishing> p = std::move(publishing);
     if (p->thread.joinable()) p->thread.join();
+    if (p->exception) std::rethrow_exception(p->exception);
     if (!p->written) return frameFailed(p->info, p->written.error());
+    printNotes(p->info);
     ++done;
     if (!options.quiet && sequence)
       std::fprintf(stderr, "%s %s t=%gs: %.1f ms, wrote %s\n", frameLabel(p->info.job).c_str(),
@@ -385,8 +396,7 @@ int runRender(const tessera::cli::RenderOptions& options) {
         continue;
       }
       if (!why.empty() && !options.quiet)
-        std::fprintf(stderr, "%s %s: rendering again: %s\n", frameLabel(job).c_str(),
-                     info.counter.c_str(), why.c_str());
+        info.notes.push_back(frameLabel(job) + " " + info.counter + ": rendering again: " + why);
     }
 
     // Every file of the frame can be written (a frame writes all or none
@@ -417,14 +427,18 @@ int runRender(const tessera::cli::RenderOptions& options) {
     }
     if (!options.quiet) {
       for (const std::string& w : frame->warnings)
-        std::fprintf(stderr, "warning: %s: %s\n", options.scene.string().c_str(), w.c_str());
+        info.notes.push_back("warning: " + options.scene.string() + ": " + w);
     }
 
     // --exposure auto: from the first variant's image, the same for every PNG.
     DisplaySettings display = options.display;
     if (options.auto_exposure && !frame->images.empty()) {
       display.exposure = autoExposure(frame->images.front().image);
-      if (!options.quiet) std::fprintf(stderr, "exposure auto: %+.3f stops\n", display.exposure);
+      if (!options.quiet) {
+        char line[64];
+        std::snprintf(line, sizeof line, "exposure auto: %+.3f stops", display.exposure);
+        info.notes.push_back(line);
+      }
     }
 
     // The EXRs compress and the PNGs deflate on the frame's threads; the
@@ -488,7 +502,7 @@ int runRender(const tessera::cli::RenderOptions& options) {
 
     publishing = std::make_unique<Publishing>();
     Publishing& p = *publishing;
-    p.info = std::move(info);
+    p.info = info;  // a copy: `outputs` still refers to `info`
     p.pending = std::move(pending);
     p.stats = frame->stats;
     p.timings = timings;

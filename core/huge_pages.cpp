@@ -69,8 +69,8 @@ struct Mapping {
 
 // A range mapped zero-filled; in Huge mode 2 MiB aligned and madvised.
 // Null when the kernel refuses.
-// An own mapping's last huge page is asked for only when the block fills
-// more than this of it: a first write anywhere in a huge page faults in all
+// An own mapping's last huge page is asked for only when the block uses at
+// least this much of it (else it is marked for 4 KiB pages): a first write anywhere in a huge page faults in all
 // 2 MiB (1.5-3.3 ms where the host must supply the memory again, 130 us
 // where it need not), 4 KiB pages cost 10-20 us or 1-2 us each. A 2.06 MiB
 // vertex array's 64 KiB tail took a whole second huge page.
@@ -104,6 +104,8 @@ Mapping mapRange(size_t length, PageMode mode, size_t huge) {
     // filter): this mapping keeps 4 KiB pages, and so will later ones.
     g_mode.store(int(PageMode::Plain), std::memory_order_relaxed);
   }
+  // The rest in 4 KiB pages even where THP is "always" (best effort).
+  if (huge < length) madvise(static_cast<char*>(base) + huge, length - huge, MADV_NOHUGEPAGE);
   return {base, length};
 }
 

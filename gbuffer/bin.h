@@ -35,9 +35,15 @@ struct TileGrid {
   int tileCount() const { return tiles_x * tiles_y; }
 };
 
-// One chunk's bins: 76 B per set-up triangle (in the frame's SetupStore)
-// plus 4 B per (triangle, tile).
+// One chunk's bins: 76 B per set-up triangle (in the frame's SetupStore, or
+// the chunk's own_setups) plus 4 B per (triangle, tile).
 struct ChunkBins {
+  ChunkBins() = default;
+  ChunkBins(const ChunkBins&) = delete;  // `setups` may point into own_setups
+  ChunkBins& operator=(const ChunkBins&) = delete;
+  ChunkBins(ChunkBins&&) noexcept = default;
+  ChunkBins& operator=(ChunkBins&&) noexcept = default;
+
   const TriangleSetup* setups = nullptr;  // setup_count of them, in draw order
   uint32_t setup_count = 0;
   LargeArray<uint32_t> tile_offsets;  // tileCount() + 2 (the last is scratch): setups of
@@ -62,8 +68,8 @@ struct BinStats {
 struct BinnedFrame {
   TileGrid grid;
   std::vector<ChunkBins> chunks;  // in draw order; each keeps its arrays' capacity
-  // Every chunk's setups: room for one per triangle, or for as many as the
-  // last frame made if more (gbuffer/setup_store.h).
+  // Every chunk's setups: room for one per triangle, or for as many as a
+  // frame of this scene made if more (gbuffer/setup_store.h).
   SetupStore setup_store;
   BinStats stats;
   // Scratch, per vertex of the frame (13 B): snapVertex's result where the

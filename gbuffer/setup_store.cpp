@@ -11,6 +11,16 @@ SetupStore::Room SetupStore::allocate(size_t setups) {
   return Room{static_cast<TriangleSetup*>(b.data), b.bytes / sizeof(TriangleSetup)};
 }
 
+namespace {
+// Room kept for a smaller frame: up to 4x what it needs, or 8 MiB more.
+// Beyond that it is given back (a renderer that drew a 240k-triangle scene
+// and then draws small ones would keep 18 MB mapped, 7.6 MB resident).
+bool keeps(size_t capacity, size_t setups) {
+  const size_t slack = (size_t(8) << 20) / sizeof(TriangleSetup);
+  return setups <= capacity && (capacity <= 4 * setups || capacity - setups <= slack);
+}
+}  // namespace
+
 void SetupStore::release(Room& room) {
   large::release(room.data);
   room = Room{};
@@ -42,15 +52,19 @@ void SetupStore::reset(size_t setups) {
     release(room_);
     room_ = std::exchange(next_, Room{});
   }
-  if (setups <= room_.capacity) return;
+  if (keeps(room_.capacity, setups)) return;
   release(room_);  // the contents are forgotten: nothing to copy
-  room_ = allocate(setups);
+  if (setups > 0) room_ = allocate(setups);
 }
 
 void SetupStore::reserveForNext(size_t setups) {
   if (setups <= room_.capacity || setups <= next_.capacity) return;
+  // Best effort: this frame is binned already, and a next frame that finds
+  // no room keeps its setups per chunk.
+  void* const data = large::allocateOrNull(setups * sizeof(TriangleSetup));
+  if (!data) return;
   release(next_);
-  next_ = allocate(setups);
+  next_ = Room{static_cast<TriangleSetup*>(data), setups};
 }
 
 TriangleSetup* SetupStore::claim(size_t n) {

@@ -30,7 +30,8 @@ class SetupStore {
 
   // Forgets the setups claimed and makes room for at least `setups` (mapped,
   // not touched: the claims fault in what they fill). Keeps the room it has
-  // when that is enough. Not thread-safe.
+  // when that is enough and not far more (4x, or 8 MiB over). Not
+  // thread-safe.
   void reset(size_t setups);
   // Room for n setups, contiguous, valid until the next reset(); null when
   // the room is used up (the caller keeps those setups itself). Thread-safe.
@@ -40,7 +41,8 @@ class SetupStore {
   size_t claimed() const { return used_.load(std::memory_order_relaxed); }
   size_t capacity() const { return room_.capacity; }
   // Room for `setups` from the next reset() on, mapped now (not touched),
-  // the setups claimed so far kept until then. Not thread-safe.
+  // the setups claimed so far kept until then; nothing where the memory
+  // cannot be had. Not thread-safe.
   void reserveForNext(size_t setups);
 
  private:

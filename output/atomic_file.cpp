@@ -36,7 +36,8 @@ std::string randomSuffix(std::random_device& entropy) {
 
 // The live temporary files, for removeTemporaryOutputFiles(): a slot is
 // free (0), being filled (1), live (2) or removed by a signal handler (3).
-// Enough for every file one frame writes at once; a file that finds no slot
+// Enough for every file of the two frames a sequence has in flight at once
+// (one being written, one being put in place); a file that finds no slot
 // is still removed by its destructor, only not by a signal handler.
 constexpr int kSlots = 64;
 struct TempSlot {
@@ -218,6 +219,22 @@ Status AtomicFile::publish() {
   return {};
 }
 
+Status AtomicFile::flush() {
+  TESSERA_CHECK(stream_ != nullptr);
+  if (std::fflush(stream_) != 0) {
+    const int err = errno;
+    discard();
+    return error(describeErrno("cannot write", err));
+  }
+  if (std::ferror(stream_)) {
+    discard();
+    return error("cannot write the file");
+  }
+  // Best effort, as startWriteback: the sync in finish() reports errors.
+  ::sync_file_range(::fileno(stream_), 0, 0, SYNC_FILE_RANGE_WRITE);
+  return {};
+}
+
 Status AtomicFile::commit() {
   if (Status s = finish(); !s) return s;
   return publish();
@@ -233,9 +250,8 @@ void AtomicFile::startWriteback(uint64_t from, uint64_t to) {
 
 Status commitOrDefer(AtomicFile&& file, PendingFiles* pending) {
   if (pending == nullptr) return file.commit();
-  if (pending->sync() == PendingFiles::When::SyncInWriter) {
-    if (Status s = file.finish(); !s) return s;
-  }
+  const bool sync_now = pending->sync() == PendingFiles::When::SyncInWriter;
+  if (Status s = sync_now ? file.finish() : file.flush(); !s) return s;
   pending->add(std::move(file));
   return {};
 }

@@ -55,6 +55,11 @@ class AtomicFile {
   Status publish();
   // Whether finish() was called (and succeeded: a failed one removed the file).
   bool finished() const { return stream_ == nullptr; }
+  // Hands every byte written so far to the kernel and starts writing the
+  // whole file to disk, for a file that finish() syncs later
+  // (PendingFiles::When::SyncOnPublish). A failed write (a full disk)
+  // closes and removes the temporary file and names it.
+  Status flush();
 
   // Hands the bytes written so far to the kernel and starts writing the
   // range [from, to) of the file to disk, so that the fsync in finish()
@@ -78,8 +83,8 @@ class AtomicFile {
 };
 
 // The end of every writer: commit() the file, or, with `pending`, finish()
-// it (unless the pending files sync on publish) and leave it there to be
-// published with the frame's other files.
+// it (flush() it where the pending files sync on publish) and leave it
+// there to be published with the frame's other files.
 Status commitOrDefer(AtomicFile&& file, PendingFiles* pending);
 
 }  // namespace tessera

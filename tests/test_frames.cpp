@@ -136,6 +136,24 @@ TEST_F(Frames, SkipExistingKeepsCompleteFramesAndRendersTruncatedOnesAgain) {
   for (const nlohmann::json& j : jsonLines(more.out)) EXPECT_EQ(j["status"], "rendered");
 }
 
+// A frame's own lines (here the exposure it chose) come with its progress
+// line, after the frame before it, though that one is still being put in
+// place while this one renders.
+TEST_F(Frames, EachFramesMessagesComeInFrameOrder) {
+  CliRun r = run(std::string("render ") + kRoom + " --width 32 --height 18 --frames 1-4" +
+                 " --exposure auto -o " + path("b.####.exr") + " --png " + path("b.####.png"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::vector<std::string> kinds;
+  std::istringstream lines(r.err);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("exposure auto", 0) == 0) kinds.push_back("exposure");
+    if (line.rfind("frame ", 0) == 0) kinds.push_back(line.substr(0, line.find(' ', 6)));
+  }
+  const std::vector<std::string> want = {"exposure", "frame 1", "exposure", "frame 2",
+                                         "exposure", "frame 3", "exposure", "frame 4"};
+  EXPECT_EQ(kinds, want) << r.err;
+}
+
 TEST_F(Frames, ContinueOnErrorRendersTheRestAndNamesTheFailedFrames) {
   // A folder where frame 2's file should go: that frame cannot be written.
   fs::create_directory(path("b.0002.exr"));

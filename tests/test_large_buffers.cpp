@@ -168,6 +168,7 @@ TEST(LargeBuffers, ASmallTailKeepsSmallPages) {
   } else {
     EXPECT_TRUE(hasFlag(head, "hg")) << head;
     EXPECT_FALSE(hasFlag(tail, "hg")) << tail;
+    EXPECT_TRUE(hasFlag(tail, "nh")) << tail;  // not even where THP is "always"
     EXPECT_TRUE(hasFlag(whole_head, "hg")) << whole_head;
     EXPECT_TRUE(hasFlag(whole_tail, "hg")) << whole_tail;
   }

@@ -235,9 +235,8 @@ TEST_F(PendingFilesCli, AFrameWhosePngFailsKeepsItsOldExr) {
 // A sequence puts each frame in place while the next one renders: a frame
 // that then fails (no room for its PNG) is still reported after the frame
 // before it, which is in place, and leaves no temporary file. A small PNG
-// stays in the writer's buffer until the frame's files are synced (the
-// failure comes on the thread that puts them in place); a larger one fails
-// as it is written.
+// fails when its writer hands its last bytes to the kernel, a larger one as
+// it is written.
 TEST_F(PendingFilesCli, ASequenceFrameThatFailsAfterItsPredecessorIsReportedInOrder) {
   const struct {
     int width, height;

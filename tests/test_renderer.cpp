@@ -368,7 +368,9 @@ TEST(Renderer, TheImageTakingTheDepthPlanesChangesNoPixel) {
                 samePlane(got.a, ref.a));
     EXPECT_TRUE(samePlane(frame.gbuffer.visibility, want->gbuffer.visibility));
     EXPECT_TRUE(samePlane3(frame.gbuffer.position, want->gbuffer.position));
-    if (i > 0) EXPECT_EQ(frame.stats.alloc_bytes, 0u);  // steady
+    if (i > 0) {
+      EXPECT_EQ(frame.stats.alloc_bytes, 0u);  // steady
+    }
   }
   // Dropped, or another variant beside Phong: the frame is whole.
   ASSERT_TRUE(renderer.render(scene, whole, frame).ok());
