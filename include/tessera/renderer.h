@@ -111,10 +111,13 @@ struct RenderStats {
   double vertex_ms = 0, bin_ms = 0, raster_ms = 0;
   double gbuffer_ms = 0, lighting_ms = 0, post_ms = 0;
   double culling_ms = 0;  // tile bounds + light lists, part of lighting_ms
-  // Allocating and first-touching this frame's large buffers (G-buffer
-  // planes, geometry, bins, light lists, images); 0 when all were reused.
-  // Part of the stage times above (each stage allocates what it fills);
-  // first touches inside parallel tasks add up over the threads.
+  // Allocating this frame's large buffers and the first touches made ahead
+  // of the passes (the vertex arrays, the bins' offsets and entries, light
+  // lists, image planes); 0 when all were reused. Part of the stage times
+  // above (each stage allocates what it fills); first touches inside
+  // parallel tasks add up over the threads. Not in it: the memory a pass
+  // faults in as it first writes it (the G-buffer planes, the binned
+  // setups), whose faults are in that stage's time alone.
   double alloc_ms = 0;
   // Bytes of large buffers (4 KiB and up, core/huge_pages.h) allocated
   // during the frame: 0 on a frame that reused everything. Counted for the
