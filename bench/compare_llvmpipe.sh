@@ -8,6 +8,8 @@
 #   (b) the CLI's G-buffer pass (--stats timings_ms.gbuffer) on the
 #       240,000-triangle sphere field at 1920x1080, two threads, against
 #       llvmpipe's warm G-buffer pass of the same scene (LP_NUM_THREADS=2)
+#   (c) the same pass in the steady frames of a CLI sequence (--frames 1-6,
+#       frames 2-6 of each run) against llvmpipe's warm pass of (b)
 #
 # The two commands of each part run in turn (A B A B ...) so that a drift
 # in the machine's speed hits both; every figure is a median, and the ratio
@@ -169,6 +171,27 @@ print(row("llvmpipe warm lighting", [y[3]["warm_lighting"] for y in rb], "ms"))
 print(row("**llvmpipe warm / Tessera CLI G-buffer**", ratio, "x"))
 print()
 print("Target: >= 3x: %s (%.2fx)" % ("met" if med(ratio) >= 3 else "NOT met", med(ratio)))
+print()
+
+# (c) The steady frames of a sequence: no first touches, but each frame's
+# files are synced while the next renders (docs/output.md).
+seq = [tessera, "render", field, "-o", out + "/seq.####.exr", "--frames", "1-6", "--threads", "2",
+       "--stats", out + "/seq.####.json", "--quiet"]
+steady = []
+for _ in range(max(1, runs // 3)):
+    timed(seq)
+    steady += [stats(out + "/seq.%04d.json" % f)["gbuffer"] for f in range(2, 7)]
+print("### (c) G-buffer pass, the same field, steady frames of a CLI sequence (%d frames, ms)" %
+      len(steady))
+print()
+print("    " + " ".join(seq))
+print()
+print("| | median | min | max |")
+print("| --- | --- | --- | --- |")
+print(row("Tessera CLI `timings_ms.gbuffer`, frames 2-6", steady, "ms"))
+print(row("llvmpipe warm G-buffer, from (b)", lw, "ms"))
+print()
+print("llvmpipe warm / Tessera steady: %.2fx" % (med(lw) / med(steady)))
 print()
 
 # The same frames: Tessera's beauty and G-buffer planes against llvmpipe's.
