@@ -100,6 +100,24 @@ TEST_F(Signals, SigintStopsTheSequenceWith130) {
   EXPECT_GE(checkFrames(), 1u);
 }
 
+// A sequence puts each frame in place while the next renders: a signal at
+// any point of that (the first only asks the run to stop) lets the frame in
+// hand go in place whole, and the run stops with the signal's code.
+TEST_F(Signals, ASignalWhileAFrameGoesInPlaceStillStopsWith143) {
+  for (int round = 0; round < 6; ++round) {
+    SCOPED_TRACE(round);
+    for (const std::string& n : files()) fs::remove(path(n));
+    const pid_t pid = start();
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(waitFor("b.0001.exr"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(9 * round));
+    ASSERT_EQ(kill(pid, SIGTERM), 0);
+    EXPECT_EQ(exitCode(pid), 143) << slurp(path(".stderr.txt"));
+    EXPECT_FALSE(anyTemporary());
+    EXPECT_GE(checkFrames(), 1u);
+  }
+}
+
 TEST_F(Signals, ASecondSignalExitsAtOnceAndStillRemovesTheTemporaryFiles) {
   // Many rounds, so that some second signals land during a write.
   for (int round = 0; round < 3; ++round) {
