@@ -167,26 +167,32 @@ Error AtomicFile::error(std::string_view problem) const {
   return makeError(ErrorKind::Output, target_.string() + ": " + std::string(problem));
 }
 
-Status AtomicFile::finish() {
+// A write error may only surface here: data still buffered, or ENOSPC and
+// EIO that the file system reports late. On failure the temporary file is
+// closed and removed.
+Status AtomicFile::handOver() {
   TESSERA_CHECK(stream_ != nullptr);
+  if (std::fflush(stream_) != 0) {
+    const int err = errno;
+    discard();
+    return error(describeErrno("cannot write", err));
+  }
+  if (std::ferror(stream_)) {
+    discard();
+    return error("cannot write the file");
+  }
+  return {};
+}
+
+Status AtomicFile::finish() {
+  if (Status s = handOver(); !s) return s;
   std::FILE* stream = std::exchange(stream_, nullptr);
   auto fail = [&](std::string problem) {
     ::unlink(std::exchange(temp_, {}).c_str());
     unregisterTemp(slot_);
     return error(problem);
   };
-
-  // A write error may only surface here: data still buffered, or ENOSPC
-  // and EIO that the file system reports late, on fsync or close.
-  if (std::fflush(stream) != 0) {
-    const int err = errno;
-    std::fclose(stream);
-    return fail(describeErrno("cannot write", err));
-  }
-  if (std::ferror(stream)) {
-    std::fclose(stream);
-    return fail("cannot write the file");
-  }
+  // ENOSPC and EIO can also come on fsync or close.
   if (::fsync(::fileno(stream)) != 0) {
     const int err = errno;
     std::fclose(stream);
@@ -220,16 +226,7 @@ Status AtomicFile::publish() {
 }
 
 Status AtomicFile::flush() {
-  TESSERA_CHECK(stream_ != nullptr);
-  if (std::fflush(stream_) != 0) {
-    const int err = errno;
-    discard();
-    return error(describeErrno("cannot write", err));
-  }
-  if (std::ferror(stream_)) {
-    discard();
-    return error("cannot write the file");
-  }
+  if (Status s = handOver(); !s) return s;
   // Best effort, as startWriteback: the sync in finish() reports errors.
   ::sync_file_range(::fileno(stream_), 0, 0, SYNC_FILE_RANGE_WRITE);
   return {};

@@ -74,6 +74,7 @@ class AtomicFile {
   AtomicFile(std::filesystem::path target, std::filesystem::path destination,
              std::filesystem::path temp, std::FILE* stream, int slot);
   void discard();  // closes and removes the temporary file
+  Status handOver();  // flush()'s and finish()'s first step: the bytes to the kernel
 
   std::filesystem::path target_;       // as the caller named it, for messages
   std::filesystem::path destination_;  // target_ with a final symlink resolved
