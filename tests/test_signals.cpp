@@ -73,6 +73,22 @@ class Signals : public CliFolder {
     }
     return frames;
   }
+
+  // One round: a fresh sequence, stopped `delay` after its first frame is
+  // in place by `signals` SIGTERMs; the run must exit 143 with every frame
+  // whole and no temporary file.
+  void stopRound(std::chrono::milliseconds delay, int signals) {
+    for (const std::string& n : files()) fs::remove(path(n));
+    const pid_t pid = start();
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(waitFor("b.0001.exr"));
+    std::this_thread::sleep_for(delay);
+    ASSERT_EQ(kill(pid, SIGTERM), 0);
+    for (int s = 1; s < signals; ++s) kill(pid, SIGTERM);
+    EXPECT_EQ(exitCode(pid), 143) << slurp(path(".stderr.txt"));
+    EXPECT_FALSE(anyTemporary());
+    EXPECT_GE(checkFrames(), 1u);
+  }
 };
 
 TEST_F(Signals, SigtermStopsTheSequenceWith143AndLeavesNoTemporaryFile) {
@@ -100,21 +116,14 @@ TEST_F(Signals, SigintStopsTheSequenceWith130) {
   EXPECT_GE(checkFrames(), 1u);
 }
 
+
 // A sequence puts each frame in place while the next renders: a signal at
 // any point of that (the first only asks the run to stop) lets the frame in
 // hand go in place whole, and the run stops with the signal's code.
 TEST_F(Signals, ASignalWhileAFrameGoesInPlaceStillStopsWith143) {
   for (int round = 0; round < 6; ++round) {
     SCOPED_TRACE(round);
-    for (const std::string& n : files()) fs::remove(path(n));
-    const pid_t pid = start();
-    ASSERT_GT(pid, 0);
-    ASSERT_TRUE(waitFor("b.0001.exr"));
-    std::this_thread::sleep_for(std::chrono::milliseconds(9 * round));
-    ASSERT_EQ(kill(pid, SIGTERM), 0);
-    EXPECT_EQ(exitCode(pid), 143) << slurp(path(".stderr.txt"));
-    EXPECT_FALSE(anyTemporary());
-    EXPECT_GE(checkFrames(), 1u);
+    stopRound(std::chrono::milliseconds(9 * round), 1);
   }
 }
 
@@ -122,16 +131,7 @@ TEST_F(Signals, ASecondSignalExitsAtOnceAndStillRemovesTheTemporaryFiles) {
   // Many rounds, so that some second signals land during a write.
   for (int round = 0; round < 3; ++round) {
     SCOPED_TRACE(round);
-    for (const std::string& n : files()) fs::remove(path(n));
-    const pid_t pid = start();
-    ASSERT_GT(pid, 0);
-    ASSERT_TRUE(waitFor("b.0001.exr"));
-    std::this_thread::sleep_for(std::chrono::milliseconds(7 * round));
-    ASSERT_EQ(kill(pid, SIGTERM), 0);
-    kill(pid, SIGTERM);
-    EXPECT_EQ(exitCode(pid), 143);
-    EXPECT_FALSE(anyTemporary());
-    EXPECT_GE(checkFrames(), 1u);
+    stopRound(std::chrono::milliseconds(7 * round), 2);
   }
 }
 
