@@ -264,8 +264,8 @@ int runRender(const tessera::cli::RenderOptions& options) {
   Frame* const frame = &frame_storage;
   RenderSettings settings = options.settings;
   // Nothing is written from the G-buffer (no AOV, no heatmap): the beauty
-  // may take over its depth planes, 16 MB of page faults fewer at 1080p.
-  settings.image_takes_depth_planes = options.aovs.empty() && !options.heatmap;
+  // may be written over its planes, 33 MB of page faults fewer at 1080p.
+  settings.image_takes_gbuffer_planes = options.aovs.empty() && !options.heatmap;
 
   struct Failure {
     int frame;

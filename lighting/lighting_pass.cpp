@@ -78,18 +78,18 @@ struct GatheredPlanes {
   const void* plane[kMaxGatheredPlanes];
   int count = 0;
 };
-GatheredPlanes gatheredPlanes(const GBuffer& gb) {
+GatheredPlanes gatheredPlanes(const TilePlanes& t) {
   GatheredPlanes g;
-  const auto add3 = [&](const Plane3& p) {
-    for (const Plane<float>* c : {&p.x, &p.y, &p.z}) g.plane[g.count++] = c->data();
+  const auto add3 = [&](const float* const (&p)[3]) {
+    for (const float* c : p) g.plane[g.count++] = c;
   };
-  add3(gb.position);
-  add3(gb.normal);
-  if (gb.hasPerPixelCoefficients()) {
-    for (const Plane3* p : {&gb.ka, &gb.kd, &gb.ks, &gb.ke}) add3(*p);
-    g.plane[g.count++] = gb.shininess.data();
+  add3(t.position);
+  add3(t.normal);
+  if (t.shininess != nullptr) {
+    for (const auto* p : {&t.ka, &t.kd, &t.ks, &t.ke}) add3(*p);
+    g.plane[g.count++] = t.shininess;
   } else {
-    g.plane[g.count++] = gb.material.data();
+    g.plane[g.count++] = t.material;
   }
   return g;
 }
@@ -105,9 +105,10 @@ TileRect tileRect(const LightingTileGrid& grid, int tile) {
 
 // Touches every line of rows [y0, y1) of the planes the shading step reads,
 // each plane's band front to back. Returns a value that depends on them.
-uint32_t touchBand(const GBuffer& gb, const GatheredPlanes& planes, int y0, int y1) {
-  const size_t p = gb.index(0, y0), bytes = size_t(y1 - y0) * size_t(gb.width) * sizeof(float);
-  uint32_t sum = touchLines(gb.visibility.data() + p, bytes);
+uint32_t touchBand(const TilePlanes& tile_planes, const GatheredPlanes& planes, int width, int y0,
+                   int y1) {
+  const size_t p = size_t(y0) * size_t(width), bytes = size_t(y1 - y0) * size_t(width) * sizeof(float);
+  uint32_t sum = touchLines(tile_planes.visibility + p, bytes);
   for (int k = 0; k < planes.count; ++k)
     sum += touchLines(static_cast<const float*>(planes.plane[k]) + p, bytes);
   return sum;
@@ -168,6 +169,7 @@ LightingStats LightingPass::prepare(const GBuffer& gb, const FrameCamera& camera
   buildTileLightLists(lights, camera, grid_, bounds_, options.culling, options.isa, lists_);
   stats.cull_ms = t0.ms();
   soa_ = makeLightSoA(lights);
+  planes_ = tilePlanes(gb);
   return stats;
 }
 
@@ -190,9 +192,9 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
   Stopwatch t0;
   std::atomic<uint64_t> evaluations{0}, covered{0};
   if (options.path == LightingPath::Simd) {
-    const GatheredPlanes planes = gatheredPlanes(gb);
+    const GatheredPlanes planes = gatheredPlanes(planes_);
     SpanShading sh;
-    sh.planes = tilePlanes(gb);
+    sh.planes = planes_;
     sh.soa = &soa;
     sh.kernel = KernelOptions{settings.specular, lights.ambient_mode == AmbientMode::OpenGL, toon,
                               settings.toon.bands, settings.toon.specular_threshold};
@@ -219,7 +221,7 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
       for (int band = y0; band < y1; band += kBandRows) {
         if (cancel && cancel->load(std::memory_order_relaxed)) break;
         const int band_end = std::min(y1, band + kBandRows);
-        sum += touchBand(gb, planes, band, band_end);
+        sum += touchBand(planes_, planes, gb.width, band, band_end);
         for (int tx = 0; tx < grid.tiles_x;) {
           const int tile = ty * grid.tiles_x + tx;
           int end = tx + 1;  // the span: tx and the next tiles with the same list
@@ -244,6 +246,10 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
       evaluations += row_evaluations;
     });
   } else {
+    // The reference reads the G-buffer's planes themselves: they must not
+    // have moved to `out` since prepare().
+    TESSERA_CHECK(gb.position.x.data() == planes_.position[0] &&
+                  gb.position.y.data() == planes_.position[1]);
     tbb::parallel_for(0, grid.count(), [&](int tile) {
       if (cancel && cancel->load(std::memory_order_relaxed)) return;
       const TileRect t = tileRect(grid, tile);

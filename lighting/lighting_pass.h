@@ -47,7 +47,14 @@ struct LightingStats {
 // lists, the lights in SIMD layout) from frame to frame. prepare() runs
 // steps 1 and 2 once per frame; shade() runs step 3 for each lit variant
 // over the same lists. The G-buffer, camera and lights given to prepare()
-// must stay alive and unchanged until the last shade().
+// must stay alive and unchanged until the last shade(), with one
+// exception: prepare() records where the planes the shading reads are, and
+// the SIMD path reads that memory even after a plane has moved to `out`.
+// So the image may be written over the G-buffer's own planes (the
+// Renderer's RenderSettings::image_takes_gbuffer_planes): depth and
+// view_depth, which only prepare() reads, and position.x and .y, which
+// the shading reads at each pixel before it writes that pixel (one lit
+// variant only: the next would read the image as positions).
 class LightingPass {
  public:
   // Tile depth bounds and light lists; fills bounds_ms and cull_ms.
@@ -66,6 +73,7 @@ class LightingPass {
   const FrameCamera* camera_ = nullptr;
   const LightSet* lights_ = nullptr;
   LightingOptions options_;
+  TilePlanes planes_;  // the G-buffer's planes as prepare() found them
   LightingTileGrid grid_;
   std::vector<TileDepthBounds> bounds_;
   TileLightLists lists_;

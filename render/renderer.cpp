@@ -115,6 +115,30 @@ class StageScope {
 
 Error cancelledError() { return makeError(ErrorKind::Cancelled, "render cancelled"); }
 
+// RenderSettings::image_takes_gbuffer_planes. After LightingPass::prepare:
+// depth and view_depth have been read (by the tile bounds) and are not read
+// again; position.x and .y are read by the shading at each pixel before it
+// writes that pixel (LightingPass keeps their addresses from prepare()).
+void lendPlanesToImage(GBuffer& gbuffer, RgbaImage& image) {
+  image.r = std::exchange(gbuffer.depth, Plane<float>{});
+  image.g = std::exchange(gbuffer.view_depth, Plane<float>{});
+  image.b = std::exchange(gbuffer.position.x, Plane<float>{});
+  image.a = std::exchange(gbuffer.position.y, Plane<float>{});
+}
+// Before the next such frame: the G-buffer takes them back (a frame whose
+// image did not take them, or that failed before it did, still has them).
+void returnImagePlanes(Frame& frame) {
+  GBuffer& gb = frame.gbuffer;
+  if (frame.images.empty() || !gb.depth.empty() || !gb.view_depth.empty() ||
+      !gb.position.x.empty() || !gb.position.y.empty())
+    return;
+  RgbaImage& image = frame.images[0].image;
+  gb.depth = std::move(image.r);
+  gb.view_depth = std::move(image.g);
+  gb.position.x = std::move(image.b);
+  gb.position.y = std::move(image.a);
+}
+
 }  // namespace
 
 const RgbaImage* Frame::image(ShadingVariant v) const {
@@ -279,16 +303,12 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
     frame.images[i].variant = settings.variants[i];
   if (!settings.light_count) frame.light_count = Plane<float>{};
 
-  // RenderSettings::image_takes_depth_planes: the planes the last such
-  // frame's image took go back to the G-buffer.
-  const bool image_takes_depth = settings.image_takes_depth_planes &&
-                                 settings.variants.size() == 1 &&
-                                 settings.variants[0] == ShadingVariant::Phong;
-  if (image_takes_depth && frame.gbuffer.depth.empty() && frame.gbuffer.view_depth.empty()) {
-    RgbaImage& image = frame.images[0].image;
-    frame.gbuffer.depth = std::move(image.r);
-    frame.gbuffer.view_depth = std::move(image.g);
-  }
+  // RenderSettings::image_takes_gbuffer_planes: the planes the last frame's
+  // image took go back to the G-buffer, whatever this frame asks for.
+  returnImagePlanes(frame);
+  const bool image_takes_planes = settings.image_takes_gbuffer_planes &&
+                                  settings.variants.size() == 1 &&
+                                  settings.variants[0] == ShadingVariant::Phong;
 
   Status failure;
   // What this frame allocates (G-buffer, images, geometry, bins, lists): the
@@ -357,10 +377,7 @@ Status Renderer::render(const Scene& unposed, const RenderSettings& settings, Fr
         st.light_list_builds = 1;
         st.lighting_ms += cull_clock.ms();
         prepared = true;
-        if (image_takes_depth) {  // read by the bounds, not by the shading
-          image.r = std::exchange(frame.gbuffer.depth, Plane<float>{});
-          image.g = std::exchange(frame.gbuffer.view_depth, Plane<float>{});
-        }
+        if (image_takes_planes) lendPlanesToImage(frame.gbuffer, image);
       }
       Plane<float>* count = settings.light_count && !counted ? &frame.light_count : nullptr;
       const LightingStats ls =

@@ -339,49 +339,58 @@ TEST(Renderer, FiftyFramesAt1080pKeepResidentMemoryFlat) {
   expectSameFrame(frame, freshRender(scene, s), "frame 50");
 }
 
-// RenderSettings::image_takes_depth_planes: the Phong image is the same,
-// written into the G-buffer's depth planes, which the frame then lacks; a
-// steady frame allocates nothing (the planes go back and forth), and with
-// another variant, or after the setting is dropped, the frame is whole again.
-TEST(Renderer, TheImageTakingTheDepthPlanesChangesNoPixel) {
-  Scene scene = loadRoom();
-  ASSERT_FALSE(scene.meshes.empty());
-  RenderSettings whole;
-  whole.width = 160;
-  whole.height = 90;
-  RenderSettings takes = whole;
-  takes.image_takes_depth_planes = true;
-  const Expected<Frame> want = render(scene, whole);
-  ASSERT_TRUE(want) << want.error().message;
+// RenderSettings::image_takes_gbuffer_planes: the Phong image is the same,
+// written over the G-buffer's depth, view-depth and position x/y planes,
+// which the frame then lacks; a steady frame allocates nothing (the planes
+// go back and forth), and with another variant, or after the setting is
+// dropped, the frame is whole again. Drawn at a width that is not a whole
+// number of vectors, and random triangles with background between them, so
+// spans end in masked vectors and empty ones.
+TEST(Renderer, TheImageWrittenOverTheGBufferPlanesChangesNoPixel) {
+  for (const bool room : {true, false}) {
+    SCOPED_TRACE(room ? "room" : "random triangles");
+    Scene scene = room ? loadRoom() : randomTriangleScene(300, 7, 1.0f);
+    ASSERT_FALSE(scene.meshes.empty());
+    RenderSettings whole;
+    whole.width = 163;
+    whole.height = 91;
+    RenderSettings takes = whole;
+    takes.image_takes_gbuffer_planes = true;
+    const Expected<Frame> want = render(scene, whole);
+    ASSERT_TRUE(want) << want.error().message;
 
-  Renderer renderer(2);
-  Frame frame;
-  for (int i = 0; i < 3; ++i) {
-    SCOPED_TRACE(i);
-    ASSERT_TRUE(renderer.render(scene, takes, frame).ok());
-    EXPECT_TRUE(frame.gbuffer.depth.empty());
-    EXPECT_TRUE(frame.gbuffer.view_depth.empty());
-    ASSERT_EQ(frame.images.size(), 1u);
-    const RgbaImage& got = frame.images[0].image;
-    const RgbaImage& ref = want->images[0].image;
-    EXPECT_TRUE(samePlane(got.r, ref.r) && samePlane(got.g, ref.g) && samePlane(got.b, ref.b) &&
-                samePlane(got.a, ref.a));
-    EXPECT_TRUE(samePlane(frame.gbuffer.visibility, want->gbuffer.visibility));
-    EXPECT_TRUE(samePlane3(frame.gbuffer.position, want->gbuffer.position));
-    if (i > 0) {
-      EXPECT_EQ(frame.stats.alloc_bytes, 0u);  // steady
+    Renderer renderer(2);
+    Frame frame;
+    for (int i = 0; i < 3; ++i) {
+      SCOPED_TRACE(i);
+      ASSERT_TRUE(renderer.render(scene, takes, frame).ok());
+      EXPECT_TRUE(frame.gbuffer.depth.empty());
+      EXPECT_TRUE(frame.gbuffer.view_depth.empty());
+      EXPECT_TRUE(frame.gbuffer.position.x.empty());
+      EXPECT_TRUE(frame.gbuffer.position.y.empty());
+      ASSERT_EQ(frame.images.size(), 1u);
+      const RgbaImage& got = frame.images[0].image;
+      const RgbaImage& ref = want->images[0].image;
+      EXPECT_TRUE(samePlane(got.r, ref.r) && samePlane(got.g, ref.g) &&
+                  samePlane(got.b, ref.b) && samePlane(got.a, ref.a));
+      EXPECT_TRUE(samePlane(frame.gbuffer.visibility, want->gbuffer.visibility));
+      EXPECT_TRUE(samePlane(frame.gbuffer.position.z, want->gbuffer.position.z));
+      EXPECT_TRUE(samePlane3(frame.gbuffer.normal, want->gbuffer.normal));
+      if (i > 0) {
+        EXPECT_EQ(frame.stats.alloc_bytes, 0u);  // steady
+      }
     }
+    // Dropped, or another variant beside Phong: the frame is whole.
+    ASSERT_TRUE(renderer.render(scene, whole, frame).ok());
+    expectSameFrame(frame, *want, "setting dropped");
+    RenderSettings two = takes;
+    two.variants = {ShadingVariant::Phong, ShadingVariant::Toon};
+    const Expected<Frame> want_two = render(scene, two);
+    ASSERT_TRUE(want_two) << want_two.error().message;
+    ASSERT_TRUE(renderer.render(scene, takes, frame).ok());
+    ASSERT_TRUE(renderer.render(scene, two, frame).ok());
+    expectSameFrame(frame, *want_two, "two variants");
   }
-  // Dropped, or another variant beside Phong: the frame is whole.
-  ASSERT_TRUE(renderer.render(scene, whole, frame).ok());
-  expectSameFrame(frame, *want, "setting dropped");
-  RenderSettings two = takes;
-  two.variants = {ShadingVariant::Phong, ShadingVariant::Toon};
-  const Expected<Frame> want_two = render(scene, two);
-  ASSERT_TRUE(want_two) << want_two.error().message;
-  ASSERT_TRUE(renderer.render(scene, takes, frame).ok());
-  ASSERT_TRUE(renderer.render(scene, two, frame).ok());
-  expectSameFrame(frame, *want_two, "two variants");
 }
 
 }  // namespace

@@ -63,16 +63,18 @@ struct RenderSettings {
   // vertex colours) and the material table would do (<tessera/gbuffer.h>):
   // for code that reads the planes directly. 52 bytes a pixel more.
   bool per_pixel_coefficients = false;
-  // The beauty image takes over the G-buffer's depth and view_depth planes
-  // once the lighting's tile bounds have read them (their memory then holds
-  // its R and G):
-  // a frame whose only variant is Phong touches 16 MB less fresh memory at
-  // 1080p, which a one-frame process pays for in page faults (the CLI sets
-  // it when it writes nothing from the G-buffer). The frame's gbuffer.depth
-  // and view_depth are left empty (unless the render fails or is cancelled
-  // first); the next such frame takes them back from the image, so a steady
-  // frame still allocates nothing. Ignored with any other variant.
-  bool image_takes_depth_planes = false;
+  // The beauty image is written over the G-buffer's own memory instead of
+  // fresh planes: its R and G take the depth and view_depth planes once the
+  // lighting's tile bounds have read them, its B and A the position.x and .y
+  // planes, which the shading reads at each pixel before it writes that
+  // pixel. A frame whose only variant is Phong then touches no fresh memory
+  // for its image (33 MB at 1080p), which a one-frame process pays for in
+  // page faults (the CLI sets it when it writes nothing from the G-buffer).
+  // The frame's gbuffer.depth, view_depth, position.x and position.y are
+  // left empty (unless the render fails or is cancelled first); the next
+  // such frame takes them back from the image, so a steady frame still
+  // allocates nothing. Ignored with any other variant.
+  bool image_takes_gbuffer_planes = false;
   bool default_lights = true;  // the default rig for a scene without lights and ambient
   // Bytes the frame may allocate (the G-buffer, the images, the vertex
   // stage, the bins, the lights); 0: half of this process's memory. A larger
