@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstring>
 #include <memory>
+#include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -55,11 +56,17 @@ constexpr int kBandRows = 4;
 constexpr int kMaxSpanWidth = kMaxTilePixels / kBandRows;
 static_assert(kMaxSpanWidth >= kMaxTileSide);
 
+// Lines [begin, end) of a band (pixel offsets, kLineFloats apart).
+struct LineRun {
+  size_t begin, end;
+};
+
 // Per-thread scratch of the SIMD path: a span's inputs, sums and vectors.
 struct TileScratch {
   TileShadingInput in;
   TileShadingOutput out;
   TileVector vectors[kMaxTilePixels];
+  std::vector<LineRun> shown_lines;  // touchBand's
 };
 
 // The calling thread's scratch, kept for the thread's life: allocated per
@@ -103,14 +110,49 @@ TileRect tileRect(const LightingTileGrid& grid, int tile) {
                   std::min(grid.height, y0 + grid.tile)};
 }
 
-// Touches every line of rows [y0, y1) of the planes the shading step reads,
-// each plane's band front to back. Returns a value that depends on them.
+// Touches the lines of rows [y0, y1) of the planes the shading step reads,
+// each plane's band front to back: all of visibility, and of the others
+// only the lines that show a primitive, the only ones the shading reads
+// (its loads are masked to the covered pixels). The resolve never writes
+// the zeros of a background line on fresh memory, and a read here would
+// fault its page in (on this kernel a read fault allocates a huge page
+// like a write): pages of background stay untouched. `shown` is scratch:
+// the runs of lines that show one. Returns a value that depends on the loads.
 uint32_t touchBand(const TilePlanes& tile_planes, const GatheredPlanes& planes, int width, int y0,
-                   int y1) {
-  const size_t p = size_t(y0) * size_t(width), bytes = size_t(y1 - y0) * size_t(width) * sizeof(float);
-  uint32_t sum = touchLines(tile_planes.visibility + p, bytes);
-  for (int k = 0; k < planes.count; ++k)
-    sum += touchLines(static_cast<const float*>(planes.plane[k]) + p, bytes);
+                   int y1, std::vector<LineRun>& shown) {
+  const size_t p = size_t(y0) * size_t(width), n = size_t(y1 - y0) * size_t(width);
+  const uint32_t* const visibility = tile_planes.visibility + p;
+  // Whether the line of pixels [i, i + kLineFloats) shows a primitive: the
+  // AND of its ids is kNoPrimitive (all bits) only if every one is.
+  const auto line_shown = [&](size_t i) {
+    uint32_t all = kNoPrimitive;
+    if (i + kLineFloats <= n) {
+      for (int k = 0; k < kLineFloats; ++k) all &= visibility[i + size_t(k)];
+    } else {
+      for (size_t k = i; k < n; ++k) all &= visibility[k];
+    }
+    return all != kNoPrimitive;
+  };
+  shown.clear();
+  for (size_t i = 0; i < n; i += kLineFloats) {
+    if (!line_shown(i)) continue;
+    if (!shown.empty() && shown.back().end == i) {
+      shown.back().end = i + kLineFloats;
+    } else {
+      shown.push_back(LineRun{i, i + kLineFloats});
+    }
+  }
+  uint32_t sum = uint32_t(shown.size());
+  for (int k = 0; k < planes.count; ++k) {
+    const char* const band = static_cast<const char*>(planes.plane[k]) + p * sizeof(float);
+    for (const LineRun& run : shown) {
+      for (size_t i = run.begin; i < run.end; i += kLineFloats) {
+        uint32_t word;
+        std::memcpy(&word, band + i * sizeof(float), sizeof(word));
+        sum += word;
+      }
+    }
+  }
   return sum;
 }
 
@@ -207,6 +249,11 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
     sh.ambient[0] = lights.ambient.x, sh.ambient[1] = lights.ambient.y;
     sh.ambient[2] = lights.ambient.z;
     const int span_tiles = std::max(1, kMaxSpanWidth / grid.tile);
+    // The image written over the G-buffer's position.x and .y (the
+    // Renderer's image_takes_gbuffer_planes): their background already
+    // holds the image's zeros.
+    const bool background_ba_zero =
+        out.b.data() == planes_.position[0] && out.a.data() == planes_.position[1];
     // One task per row of tiles, walked band by band: a band's lines are
     // touched (loaded in memory order), then its part of every tile shaded.
     // (Touching the next band while shading this one measured the same;
@@ -221,7 +268,7 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
       for (int band = y0; band < y1; band += kBandRows) {
         if (cancel && cancel->load(std::memory_order_relaxed)) break;
         const int band_end = std::min(y1, band + kBandRows);
-        sum += touchBand(planes_, planes, gb.width, band, band_end);
+        sum += touchBand(planes_, planes, gb.width, band, band_end, scratch.shown_lines);
         for (int tx = 0; tx < grid.tiles_x;) {
           const int tile = ty * grid.tiles_x + tx;
           int end = tx + 1;  // the span: tx and the next tiles with the same list
@@ -231,8 +278,13 @@ LightingStats LightingPass::shade(const ShadingSettings& settings, bool toon, Rg
           const SpanRect rect{tx * grid.tile, band, std::min(gb.width, end * grid.tile),
                               band_end, size_t(gb.width)};
           const size_t count = lists.count(tile);
-          const SpanImage image{out.r.data(), out.g.data(), out.b.data(), out.a.data(),
-                                light_count ? light_count->data() : nullptr, float(count)};
+          const SpanImage image{out.r.data(),
+                                out.g.data(),
+                                out.b.data(),
+                                out.a.data(),
+                                light_count ? light_count->data() : nullptr,
+                                float(count),
+                                background_ba_zero};
           const uint64_t band_covered =
               shadeSpan(sh, rect, lists.begin(tile), count, scratch, image);
           row_covered += band_covered;

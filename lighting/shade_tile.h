@@ -165,6 +165,11 @@ struct SpanImage {
   float* a;
   float* count;  // or null
   float count_value;
+  // b and a already hold 0 at every background pixel (they are the
+  // G-buffer's position.x and .y, whose empty value is 0: RenderSettings::
+  // image_takes_gbuffer_planes), so their background zeros are not stored:
+  // pages of background are then never faulted in.
+  bool background_ba_zero = false;
 };
 void composeSpan(KernelIsa isa, const float ambient[3], const TilePlanes& planes,
                  const TileVector* vectors, int vector_count, const TileShadingOutput& sums,

@@ -391,14 +391,17 @@ void composeSpan(const float* ambient, const TilePlanes& planes, const TileVecto
       }
     }
     const int planes_out = image.count ? 5 : 4;
+    // Planes [2, 4) need no zeros at the background (SpanImage::background_ba_zero).
+    const auto needs_zeros = [&](int c) { return !(image.background_ba_zero && (c == 2 || c == 3)); };
     if (v.covered == full) {  // the common case: a whole covered vector
       for (int c = 0; c < planes_out; ++c) storeOut<V>((c < 4 ? out[c] : image.count) + p, value[c]);
     } else if (v.covered == 0 && v.lanes == full) {
-      for (int c = 0; c < planes_out; ++c) storeOut<V>((c < 4 ? out[c] : image.count) + p, zero);
+      for (int c = 0; c < planes_out; ++c)
+        if (needs_zeros(c)) storeOut<V>((c < 4 ? out[c] : image.count) + p, zero);
     } else {  // an edge: zeros in the span's lanes, then the covered ones
       for (int c = 0; c < planes_out; ++c) {
         float* const dst = (c < 4 ? out[c] : image.count) + p;
-        V::storeMasked(dst, v.lanes, zero);
+        if (needs_zeros(c)) V::storeMasked(dst, v.lanes, zero);
         if (v.covered != 0) V::storeMasked(dst, v.covered, value[c]);
       }
     }

@@ -7,7 +7,8 @@
 // read (software prefetches two tiles ahead: still 2x), while touching
 // each plane's band of 4 rows front to back and then reading the tiles from
 // the cache took 1.5x (bench/results/lighting.md): the pass touches a
-// band's lines that way first (touchLines), then shades the band's tiles.
+// band's lines that way first (lighting_pass.cpp's touchBand: the lines
+// that show a primitive), then shades the band's tiles.
 // The image is written once and not read back by the pass:
 // its whole lines go out as streaming stores (no read for ownership, not
 // kept in the cache), the partial lines at a row's ends as ordinary stores
@@ -36,22 +37,6 @@ namespace tessera {
 
 inline constexpr size_t kCacheLine = 64;
 inline constexpr int kLineFloats = int(kCacheLine / sizeof(float));
-
-// Loads one word of every line of [first, first + bytes): a band of a
-// plane's rows, read front to back as one run so that the hardware
-// prefetchers follow it, leaving it in the cache for the tiles that read it
-// piecewise. Returns a value that depends on the loads (for the caller to
-// keep them).
-inline uint32_t touchLines(const void* first, size_t bytes) {
-  const char* const p = static_cast<const char*>(first);
-  uint32_t sum = 0;
-  for (size_t offset = 0; offset < bytes; offset += kCacheLine) {
-    uint32_t word;
-    std::memcpy(&word, p + offset, sizeof(word));
-    sum += word;
-  }
-  return sum;
-}
 
 // dst[0, length) = src[0, length). The whole 64-byte lines of dst go out as
 // streaming stores, the bytes before the first and after the last as

@@ -5,7 +5,6 @@
 // do and do not divide the band, odd image sizes and any thread count.
 #include <cmath>
 #include <cstring>
-#include <numeric>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -36,25 +35,6 @@ TEST(TileRows, StreamingRowStoreEqualsAPlainCopy) {
       std::memcpy(want + kLineFloats + shift, src + shift, size_t(length) * sizeof(float));
       for (size_t i = 0; i < std::size(got); ++i)
         ASSERT_EQ(got[i], want[i]) << "shift " << shift << " length " << length << " at " << i;
-    }
-  }
-}
-
-// touchLines reads the first word of every line it is given: its sum is
-// that of those words (wrapping), for runs starting anywhere in a line.
-TEST(TileRows, TouchLinesLoadsOneWordOfEveryLine) {
-  std::vector<uint32_t> words(4096);
-  std::iota(words.begin(), words.end(), 1u);
-  const char* const base = reinterpret_cast<const char*>(words.data());
-  for (size_t start : {size_t(0), size_t(4), size_t(60), size_t(64), size_t(132)}) {
-    for (size_t bytes : {size_t(0), size_t(1), size_t(64), size_t(65), size_t(1000), size_t(8192)}) {
-      uint32_t want = 0;
-      for (size_t off = 0; off < bytes; off += kCacheLine) {
-        uint32_t w;
-        std::memcpy(&w, base + start + off, sizeof(w));
-        want += w;
-      }
-      EXPECT_EQ(touchLines(base + start, bytes), want) << start << " + " << bytes;
     }
   }
 }

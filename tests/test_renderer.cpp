@@ -5,6 +5,9 @@
 // reach the caller; resident memory stays flat over a loop of frames.
 #include <gtest/gtest.h>
 
+#include <sys/mman.h>
+
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -390,6 +393,79 @@ TEST(Renderer, TheImageWrittenOverTheGBufferPlanesChangesNoPixel) {
     ASSERT_TRUE(renderer.render(scene, takes, frame).ok());
     ASSERT_TRUE(renderer.render(scene, two, frame).ok());
     expectSameFrame(frame, *want_two, "two variants");
+  }
+}
+
+// Whether any 4 KiB page of [first, first + bytes) is resident.
+bool anyPageResident(const void* first, size_t bytes) {
+  const size_t page = 4096;
+  const uintptr_t begin = reinterpret_cast<uintptr_t>(first) / page * page;
+  const uintptr_t end = reinterpret_cast<uintptr_t>(first) + bytes;
+  std::vector<unsigned char> resident((end - begin + page - 1) / page);
+  if (mincore(reinterpret_cast<void*>(begin), end - begin, resident.data()) != 0) return true;
+  for (const unsigned char r : resident)
+    if (r & 1u) return true;
+  return false;
+}
+
+// The G-buffer's contract (GBuffer::reshape): in a fresh G-buffer, pages of
+// the planes whose empty value is zero that hold only empty pixels are never
+// faulted in. No stage may read them either (a read faults a page in just
+// as a write does): a floor across the lower half of a 1080p frame leaves
+// rows 0-539 empty, 4.1 MB of each plane, and the 2 MiB-aligned pages
+// wholly inside them must stay out of memory through the whole frame.
+TEST(Renderer, BackgroundPagesOfTheZeroPlanesAreNeverFaultedIn) {
+  Scene scene;
+  scene.materials.push_back(phongMaterial(Vec3(0.8f), Vec3(0.2f), 8.0f));
+  Mesh floor;
+  floor.positions = {{-50, -1, 0}, {50, -1, 0}, {50, -1, -100}, {-50, -1, -100}};
+  floor.normals.assign(4, Vec3(0, 1, 0));
+  floor.indices = {0, 1, 2, 0, 2, 3};
+  scene.meshes.push_back(floor);
+  scene.instances.push_back({0, Mat4(1.0f)});
+  scene.camera = Camera{};  // at the origin, looking down -Z: the horizon is the middle row
+  for (const bool takes : {false, true}) {
+    SCOPED_TRACE(takes ? "image over the G-buffer planes" : "image of its own");
+    RenderSettings s;
+    s.width = 1920;
+    s.height = 1080;
+    s.image_takes_gbuffer_planes = takes;
+    Renderer renderer(2);
+    Frame frame;
+    ASSERT_TRUE(renderer.render(scene, s, frame).ok());
+    const GBuffer& gb = frame.gbuffer;
+    // The empty rows, found from the visibility plane.
+    int empty_rows = 0;
+    while (empty_rows < gb.height &&
+           std::all_of(gb.visibility.data() + gb.index(0, empty_rows),
+                       gb.visibility.data() + gb.index(0, empty_rows + 1),
+                       [](uint32_t v) { return v == kNoPrimitive; }))
+      ++empty_rows;
+    ASSERT_GE(empty_rows, 500);
+    ASSERT_LT(empty_rows, 600);
+    const size_t empty_bytes = size_t(empty_rows) * size_t(gb.width) * sizeof(float);
+    const size_t huge = size_t(2) << 20;
+    std::vector<std::pair<const char*, const float*>> planes = {
+        {"normal.x", gb.normal.x.data()}, {"normal.y", gb.normal.y.data()},
+        {"normal.z", gb.normal.z.data()}, {"position.z", gb.position.z.data()}};
+    if (takes) {  // the image's B and A are written over them, its zeros not stored
+      planes.push_back({"image.b (position.x)", frame.images[0].image.b.data()});
+      planes.push_back({"image.a (position.y)", frame.images[0].image.a.data()});
+    } else {
+      planes.push_back({"position.x", gb.position.x.data()});
+      planes.push_back({"position.y", gb.position.y.data()});
+    }
+    for (const auto& [name, data] : planes) {
+      SCOPED_TRACE(name);
+      ASSERT_NE(data, nullptr);
+      const uintptr_t start = reinterpret_cast<uintptr_t>(data);
+      const uintptr_t first = (start + huge - 1) / huge * huge;  // whole 2 MiB pages of empty rows
+      const uintptr_t last = (start + empty_bytes) / huge * huge;
+      ASSERT_LT(first, last) << "no whole 2 MiB page inside the empty rows";
+      EXPECT_FALSE(anyPageResident(reinterpret_cast<const void*>(first), last - first));
+      // The rows that show the floor are resident, as a check of the check.
+      EXPECT_TRUE(anyPageResident(data + gb.index(0, empty_rows + 1), 4096));
+    }
   }
 }
 
