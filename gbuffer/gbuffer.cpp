@@ -77,7 +77,10 @@ void GBuffer::allocate(int w, int h, bool with_gouraud, bool per_pixel_coefficie
 
 bool GBuffer::reshape(int w, int h, bool with_gouraud, bool per_pixel_coefficients) {
   const size_t n = size_t(w) * size_t(h);
+  // Every plane a frame may have lent to its image (RenderSettings::
+  // image_takes_gbuffer_planes) is checked too.
   const bool same = w == width && h == height && depth.size() == n && material.size() == n &&
+                    view_depth.size() == n && position.x.size() == n && position.y.size() == n &&
                     (per_pixel_coefficients ? shininess.size() == n : shininess.empty()) &&
                     (with_gouraud ? gouraud.x.size() == n : gouraud.x.empty());
   if (same) return false;

@@ -56,9 +56,10 @@ constexpr int kBandRows = 4;
 constexpr int kMaxSpanWidth = kMaxTilePixels / kBandRows;
 static_assert(kMaxSpanWidth >= kMaxTileSide);
 
-// Lines [begin, end) of a band (pixel offsets, kLineFloats apart).
+// Lines [first, last) of the image's planes (line l: pixels
+// [l kLineFloats, (l + 1) kLineFloats)).
 struct LineRun {
-  size_t begin, end;
+  size_t first, last;
 };
 
 // Per-thread scratch of the SIMD path: a span's inputs, sums and vectors.
@@ -116,39 +117,42 @@ TileRect tileRect(const LightingTileGrid& grid, int tile) {
 // (its loads are masked to the covered pixels). The resolve never writes
 // the zeros of a background line on fresh memory, and a read here would
 // fault its page in (on this kernel a read fault allocates a huge page
-// like a write): pages of background stay untouched. `shown` is scratch:
-// the runs of lines that show one. Returns a value that depends on the loads.
+// like a write): pages of background stay untouched. Lines are the planes'
+// own 64-byte lines (every plane starts on one, <tessera/gbuffer.h>), so a
+// band that starts inside a line checks and touches it from its first
+// pixel. `shown` is scratch: the runs of lines that show a primitive.
+// Returns a value that depends on the loads.
 uint32_t touchBand(const TilePlanes& tile_planes, const GatheredPlanes& planes, int width, int y0,
                    int y1, std::vector<LineRun>& shown) {
-  const size_t p = size_t(y0) * size_t(width), n = size_t(y1 - y0) * size_t(width);
-  const uint32_t* const visibility = tile_planes.visibility + p;
-  // Whether the line of pixels [i, i + kLineFloats) shows a primitive: the
-  // AND of its ids is kNoPrimitive (all bits) only if every one is.
-  const auto line_shown = [&](size_t i) {
+  const size_t p = size_t(y0) * size_t(width), end = size_t(y1) * size_t(width);
+  const size_t line = size_t(kLineFloats);
+  // Whether pixels [a, b) show a primitive: the AND of their ids is
+  // kNoPrimitive (all bits) only if every one is empty.
+  const auto shows = [&](size_t a, size_t b) {
     uint32_t all = kNoPrimitive;
-    if (i + kLineFloats <= n) {
-      for (int k = 0; k < kLineFloats; ++k) all &= visibility[i + size_t(k)];
+    if (b - a == line) {
+      for (size_t k = 0; k < line; ++k) all &= tile_planes.visibility[a + k];
     } else {
-      for (size_t k = i; k < n; ++k) all &= visibility[k];
+      for (size_t k = a; k < b; ++k) all &= tile_planes.visibility[k];
     }
     return all != kNoPrimitive;
   };
   shown.clear();
-  for (size_t i = 0; i < n; i += kLineFloats) {
-    if (!line_shown(i)) continue;
-    if (!shown.empty() && shown.back().end == i) {
-      shown.back().end = i + kLineFloats;
+  for (size_t l = p / line; l * line < end; ++l) {
+    if (!shows(std::max(l * line, p), std::min(l * line + line, end))) continue;
+    if (!shown.empty() && shown.back().last == l) {
+      ++shown.back().last;
     } else {
-      shown.push_back(LineRun{i, i + kLineFloats});
+      shown.push_back(LineRun{l, l + 1});
     }
   }
   uint32_t sum = uint32_t(shown.size());
   for (int k = 0; k < planes.count; ++k) {
-    const char* const band = static_cast<const char*>(planes.plane[k]) + p * sizeof(float);
+    const char* const plane = static_cast<const char*>(planes.plane[k]);
     for (const LineRun& run : shown) {
-      for (size_t i = run.begin; i < run.end; i += kLineFloats) {
+      for (size_t l = run.first; l < run.last; ++l) {
         uint32_t word;
-        std::memcpy(&word, band + i * sizeof(float), sizeof(word));
+        std::memcpy(&word, plane + std::max(l * line, p) * sizeof(float), sizeof(word));
         sum += word;
       }
     }

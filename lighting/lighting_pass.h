@@ -54,7 +54,9 @@ struct LightingStats {
 // Renderer's RenderSettings::image_takes_gbuffer_planes): depth and
 // view_depth, which only prepare() reads, and position.x and .y, which
 // the shading reads at each pixel before it writes that pixel (one lit
-// variant only: the next would read the image as positions).
+// variant only: the next would read the image as positions). An image
+// whose B and A are those position planes keeps the planes' empty value,
+// 0, as its background B and A: those zeros are not stored.
 class LightingPass {
  public:
   // Tile depth bounds and light lists; fills bounds_ms and cull_ms.

@@ -133,6 +133,9 @@ void returnImagePlanes(Frame& frame) {
       !gb.position.x.empty() || !gb.position.y.empty())
     return;
   RgbaImage& image = frame.images[0].image;
+  const size_t n = gb.pixelCount();  // a caller may have changed the image since
+  if (image.r.size() != n || image.g.size() != n || image.b.size() != n || image.a.size() != n)
+    return;  // the G-buffer then makes new planes
   gb.depth = std::move(image.r);
   gb.view_depth = std::move(image.g);
   gb.position.x = std::move(image.b);

@@ -411,9 +411,11 @@ bool anyPageResident(const void* first, size_t bytes) {
 // The G-buffer's contract (GBuffer::reshape): in a fresh G-buffer, pages of
 // the planes whose empty value is zero that hold only empty pixels are never
 // faulted in. No stage may read them either (a read faults a page in just
-// as a write does): a floor across the lower half of a 1080p frame leaves
-// rows 0-539 empty, 4.1 MB of each plane, and the 2 MiB-aligned pages
-// wholly inside them must stay out of memory through the whole frame.
+// as a write does): a floor ending 100 units away, below the camera, leaves
+// the top ~550 rows of a 1080p frame empty, over 4 MiB of each plane, and
+// the 2 MiB-aligned pages wholly inside them must stay out of memory
+// through the whole frame (checked page by page of 4 KiB, so huge pages
+// or not).
 TEST(Renderer, BackgroundPagesOfTheZeroPlanesAreNeverFaultedIn) {
   Scene scene;
   scene.materials.push_back(phongMaterial(Vec3(0.8f), Vec3(0.2f), 8.0f));
@@ -441,10 +443,11 @@ TEST(Renderer, BackgroundPagesOfTheZeroPlanesAreNeverFaultedIn) {
                        gb.visibility.data() + gb.index(0, empty_rows + 1),
                        [](uint32_t v) { return v == kNoPrimitive; }))
       ++empty_rows;
-    ASSERT_GE(empty_rows, 500);
     ASSERT_LT(empty_rows, 600);
     const size_t empty_bytes = size_t(empty_rows) * size_t(gb.width) * sizeof(float);
     const size_t huge = size_t(2) << 20;
+    // Over 4 MiB: a whole aligned 2 MiB page lies inside wherever the plane starts.
+    ASSERT_GT(empty_bytes, 2 * huge);
     std::vector<std::pair<const char*, const float*>> planes = {
         {"normal.x", gb.normal.x.data()}, {"normal.y", gb.normal.y.data()},
         {"normal.z", gb.normal.z.data()}, {"position.z", gb.position.z.data()}};

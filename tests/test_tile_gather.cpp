@@ -198,13 +198,17 @@ TEST_P(TileGather, ComposeSpanWritesTheComposedColourAndZerosElsewhere) {
   const float ambient[3] = {0.05f, 0.1f, 0.2f};
   auto want = std::make_unique<TileColour>();
   composeTile(isa, ambient, *m, *sums, in->count, *want);
-  for (bool with_count : {false, true}) {
+  // background_ba_zero: B and A are left as they were (-9 here) at the
+  // background, everything else as without it.
+  for (int variant = 0; variant < 4; ++variant) {
+    const bool with_count = (variant & 1) != 0, background_ba_zero = (variant & 2) != 0;
     std::vector<float> img[5];
     for (auto& plane : img) plane.assign(p.visibility.size(), -9.0f);
     const SpanImage image{img[0].data(), img[1].data(), img[2].data(), img[3].data(),
-                          with_count ? img[4].data() : nullptr, 7.0f};
+                          with_count ? img[4].data() : nullptr, 7.0f, background_ba_zero};
     composeSpan(isa, ambient, p.view, vectors.data(), n, *sums, image);
     streamFence();
+    const float ba_background = background_ba_zero ? -9.0f : 0.0f;
     for (int j = 0; j < n; ++j) {
       const TileVector& v = vectors[size_t(j)];
       for (int lane = 0; lane < 32; ++lane) {
@@ -214,8 +218,8 @@ TEST_P(TileGather, ComposeSpanWritesTheComposedColourAndZerosElsewhere) {
         const int k = v.slot + lane;
         ASSERT_TRUE(sameBits(img[0][q], c ? want->r[k] : 0.0f)) << q;
         ASSERT_TRUE(sameBits(img[1][q], c ? want->g[k] : 0.0f)) << q;
-        ASSERT_TRUE(sameBits(img[2][q], c ? want->b[k] : 0.0f)) << q;
-        ASSERT_EQ(img[3][q], c ? 1.0f : 0.0f) << q;
+        ASSERT_TRUE(sameBits(img[2][q], c ? want->b[k] : ba_background)) << q;
+        ASSERT_EQ(img[3][q], c ? 1.0f : ba_background) << q;
         ASSERT_EQ(img[4][q], with_count ? (c ? 7.0f : 0.0f) : -9.0f) << q;
       }
     }

@@ -7,9 +7,10 @@
 //   depth          float    4   reversed-Z depth in [0, 1] (1 = near), -1 where empty
 //   visibility     uint32   4   primitive id | kBackFaceBit; kNoPrimitive where empty
 //   view_depth     float    4   -z_view (positive); +inf where empty (the Z AOV)
-//   position       3 float 12   world-space position
+//   position       3 float 12   world-space position; 0 where empty
 //   normal         3 float 12   world-space shading normal, unit, facing the viewer
-//                               when a back face of a double-sided material is drawn
+//                               when a back face of a double-sided material is
+//                               drawn; 0 where empty
 //   material       uint32   4   the scene's material index; kNoMaterial where empty
 //                         ----
 //                          40 bytes per pixel (1920x1080: 83 MB)
