@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 
 namespace tessera {
@@ -39,6 +40,31 @@ void apply(unsigned char type, const unsigned char* row, const unsigned char* pr
   }
 }
 
+// None, Sub and Up without the per-byte switch and neighbour tests: each
+// byte depends on the input only, so the loops vectorize. The same bytes as
+// apply's.
+void applyNone(const unsigned char* row, std::size_t n, unsigned char* out) {
+  out[0] = kNone;
+  std::memcpy(out + 1, row, n);
+}
+void applySub(const unsigned char* row, std::size_t n, std::size_t bpp, unsigned char* out) {
+  out[0] = kSub;
+  unsigned char* const d = out + 1;
+  const std::size_t head = bpp < n ? bpp : n;
+  for (std::size_t i = 0; i < head; ++i) d[i] = row[i];
+  for (std::size_t i = head; i < n; ++i) d[i] = static_cast<unsigned char>(row[i] - row[i - bpp]);
+}
+void applyUp(const unsigned char* row, const unsigned char* prev, std::size_t n,
+             unsigned char* out) {
+  out[0] = kUp;
+  if (prev == nullptr) {  // the first row: the row above is zeros
+    std::memcpy(out + 1, row, n);
+    return;
+  }
+  unsigned char* const d = out + 1;
+  for (std::size_t i = 0; i < n; ++i) d[i] = static_cast<unsigned char>(row[i] - prev[i]);
+}
+
 uint64_t cost(const unsigned char* filtered, std::size_t n) {
   uint64_t sum = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -50,12 +76,26 @@ uint64_t cost(const unsigned char* filtered, std::size_t n) {
 
 }  // namespace
 
-void filterPngRow(PngFilter filter, const unsigned char* row, const unsigned char* previous,
-                  std::size_t row_bytes, std::size_t bpp, unsigned char* out) {
+void filterPngRowReference(PngFilter filter, const unsigned char* row,
+                           const unsigned char* previous, std::size_t row_bytes, std::size_t bpp,
+                           unsigned char* out) {
   switch (filter) {
     case PngFilter::None: return apply(kNone, row, previous, row_bytes, bpp, out);
     case PngFilter::Sub: return apply(kSub, row, previous, row_bytes, bpp, out);
     case PngFilter::Up: return apply(kUp, row, previous, row_bytes, bpp, out);
+    case PngFilter::Average: return apply(kAverage, row, previous, row_bytes, bpp, out);
+    case PngFilter::Paeth: return apply(kPaeth, row, previous, row_bytes, bpp, out);
+    case PngFilter::Adaptive: break;
+  }
+  filterPngRow(PngFilter::Adaptive, row, previous, row_bytes, bpp, out);
+}
+
+void filterPngRow(PngFilter filter, const unsigned char* row, const unsigned char* previous,
+                  std::size_t row_bytes, std::size_t bpp, unsigned char* out) {
+  switch (filter) {
+    case PngFilter::None: return applyNone(row, row_bytes, out);
+    case PngFilter::Sub: return applySub(row, row_bytes, bpp, out);
+    case PngFilter::Up: return applyUp(row, previous, row_bytes, out);
     case PngFilter::Average: return apply(kAverage, row, previous, row_bytes, bpp, out);
     case PngFilter::Paeth: return apply(kPaeth, row, previous, row_bytes, bpp, out);
     case PngFilter::Adaptive: break;

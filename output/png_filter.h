@@ -14,7 +14,15 @@ namespace tessera {
 // `bpp` is the bytes per pixel (the filters' left neighbour distance).
 // PngFilter::Adaptive picks, per row, the type whose output has the least
 // sum of absolute values (as signed bytes): libpng's heuristic.
+// None, Sub and Up (the CLI's default) run as plain byte loops the compiler
+// vectorizes; Average and Paeth, and the adaptive choice, pixel by pixel.
 void filterPngRow(PngFilter filter, const unsigned char* row, const unsigned char* previous,
                   std::size_t row_bytes, std::size_t bpp, unsigned char* out);
+
+// The same, every type through the one byte-by-byte loop: the reference the
+// tests compare filterPngRow with.
+void filterPngRowReference(PngFilter filter, const unsigned char* row,
+                           const unsigned char* previous, std::size_t row_bytes, std::size_t bpp,
+                           unsigned char* out);
 
 }  // namespace tessera

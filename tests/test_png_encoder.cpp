@@ -7,6 +7,7 @@
 #include <png.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "temp_dir_test.h"
+#include "output/png_filter.h"
 #include "output/srgb_quantize.h"
 #include <tessera/image_output.h>
 
@@ -87,6 +89,34 @@ Decoded readPng(const fs::path& path) {
   png_destroy_read_struct(&png, &info, nullptr);
   std::fclose(file);
   return out;
+}
+
+// The fast filters (None, Sub, Up without the per-byte switch) give the
+// reference loop's bytes, for every row length, pixel size and first row.
+TEST(PngFilterRows, EveryFilterEqualsTheByteByByteReference) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (const std::size_t n : {0, 1, 2, 3, 5, 17, 63, 64, 65, 100, 1000, 5760}) {
+    std::vector<unsigned char> row(n), prev(n), got(n + 1), want(n + 1);
+    for (std::size_t i = 0; i < n; ++i) {
+      row[i] = static_cast<unsigned char>(byte(rng));
+      prev[i] = static_cast<unsigned char>(byte(rng));
+    }
+    for (const std::size_t bpp : {1, 2, 3, 4, 6, 8}) {
+      for (const bool first : {true, false}) {
+        for (PngFilter filter : {PngFilter::None, PngFilter::Sub, PngFilter::Up,
+                                 PngFilter::Average, PngFilter::Paeth, PngFilter::Adaptive}) {
+          const unsigned char* const above = first ? nullptr : prev.data();
+          std::fill(got.begin(), got.end(), 0xAB);
+          std::fill(want.begin(), want.end(), 0xCD);
+          filterPngRow(filter, row.data(), above, n, bpp, got.data());
+          filterPngRowReference(filter, row.data(), above, n, bpp, want.data());
+          ASSERT_EQ(got, want) << pngFilterName(filter) << " n " << n << " bpp " << bpp
+                               << (first ? " first row" : "");
+        }
+      }
+    }
+  }
 }
 
 TEST(SrgbQuantize, LookupEqualsThePowReferenceEverywhere) {
