@@ -1,8 +1,8 @@
 #include "output/png_filter.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
-#include <cstring>
 #include <limits>
 
 namespace tessera {
@@ -45,7 +45,7 @@ void apply(unsigned char type, const unsigned char* row, const unsigned char* pr
 // apply's.
 void applyNone(const unsigned char* row, std::size_t n, unsigned char* out) {
   out[0] = kNone;
-  std::memcpy(out + 1, row, n);
+  std::copy_n(row, n, out + 1);  // not memcpy: row may be null when n is 0
 }
 void applySub(const unsigned char* row, std::size_t n, std::size_t bpp, unsigned char* out) {
   out[0] = kSub;
@@ -58,7 +58,7 @@ void applyUp(const unsigned char* row, const unsigned char* prev, std::size_t n,
              unsigned char* out) {
   out[0] = kUp;
   if (prev == nullptr) {  // the first row: the row above is zeros
-    std::memcpy(out + 1, row, n);
+    std::copy_n(row, n, out + 1);
     return;
   }
   unsigned char* const d = out + 1;
