@@ -65,6 +65,17 @@ void applyUp(const unsigned char* row, const unsigned char* prev, std::size_t n,
   for (std::size_t i = 0; i < n; ++i) d[i] = static_cast<unsigned char>(row[i] - prev[i]);
 }
 
+// One filter type over the row: the plain loops where there are ones.
+void applyFast(unsigned char type, const unsigned char* row, const unsigned char* prev,
+               std::size_t n, std::size_t bpp, unsigned char* out) {
+  switch (type) {
+    case kNone: return applyNone(row, n, out);
+    case kSub: return applySub(row, n, bpp, out);
+    case kUp: return applyUp(row, prev, n, out);
+    default: return apply(type, row, prev, n, bpp, out);
+  }
+}
+
 uint64_t cost(const unsigned char* filtered, std::size_t n) {
   uint64_t sum = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -74,45 +85,44 @@ uint64_t cost(const unsigned char* filtered, std::size_t n) {
   return sum;
 }
 
-}  // namespace
-
-void filterPngRowReference(PngFilter filter, const unsigned char* row,
-                           const unsigned char* previous, std::size_t row_bytes, std::size_t bpp,
-                           unsigned char* out) {
-  switch (filter) {
-    case PngFilter::None: return apply(kNone, row, previous, row_bytes, bpp, out);
-    case PngFilter::Sub: return apply(kSub, row, previous, row_bytes, bpp, out);
-    case PngFilter::Up: return apply(kUp, row, previous, row_bytes, bpp, out);
-    case PngFilter::Average: return apply(kAverage, row, previous, row_bytes, bpp, out);
-    case PngFilter::Paeth: return apply(kPaeth, row, previous, row_bytes, bpp, out);
-    case PngFilter::Adaptive: break;
-  }
-  filterPngRow(PngFilter::Adaptive, row, previous, row_bytes, bpp, out);
-}
-
-void filterPngRow(PngFilter filter, const unsigned char* row, const unsigned char* previous,
-                  std::size_t row_bytes, std::size_t bpp, unsigned char* out) {
-  switch (filter) {
-    case PngFilter::None: return applyNone(row, row_bytes, out);
-    case PngFilter::Sub: return applySub(row, row_bytes, bpp, out);
-    case PngFilter::Up: return applyUp(row, previous, row_bytes, out);
-    case PngFilter::Average: return apply(kAverage, row, previous, row_bytes, bpp, out);
-    case PngFilter::Paeth: return apply(kPaeth, row, previous, row_bytes, bpp, out);
-    case PngFilter::Adaptive: break;
-  }
-  // Each type into `out` in turn; the best kept (Paeth last, so ties go to
-  // the earlier, cheaper type and only a better one is computed again).
+// PngFilter::Adaptive with `filter_as` (apply or applyFast) for each type:
+// every type into `out` in turn, the best kept (Paeth last, so ties go to
+// the earlier, cheaper type and only a better one is computed again).
+template <class FilterAs>
+void adaptive(FilterAs filter_as, const unsigned char* row, const unsigned char* prev,
+              std::size_t n, std::size_t bpp, unsigned char* out) {
   uint64_t best = std::numeric_limits<uint64_t>::max();
   unsigned char best_type = kNone;
   for (unsigned char type = kNone; type <= kPaeth; ++type) {
-    apply(type, row, previous, row_bytes, bpp, out);
-    const uint64_t c = cost(out + 1, row_bytes);
+    filter_as(type, row, prev, n, bpp, out);
+    const uint64_t c = cost(out + 1, n);
     if (c < best) {
       best = c;
       best_type = type;
     }
   }
-  if (best_type != kPaeth) apply(best_type, row, previous, row_bytes, bpp, out);
+  if (best_type != kPaeth) filter_as(best_type, row, prev, n, bpp, out);
+}
+
+// The filter type byte of a fixed filter (PngFilter's order is the PNG's).
+unsigned char typeOf(PngFilter filter) { return static_cast<unsigned char>(filter); }
+static_assert(int(PngFilter::None) == kNone && int(PngFilter::Sub) == kSub &&
+              int(PngFilter::Up) == kUp && int(PngFilter::Average) == kAverage &&
+              int(PngFilter::Paeth) == kPaeth);
+
+}  // namespace
+
+void filterPngRowReference(PngFilter filter, const unsigned char* row,
+                           const unsigned char* previous, std::size_t row_bytes, std::size_t bpp,
+                           unsigned char* out) {
+  if (filter == PngFilter::Adaptive) return adaptive(apply, row, previous, row_bytes, bpp, out);
+  apply(typeOf(filter), row, previous, row_bytes, bpp, out);
+}
+
+void filterPngRow(PngFilter filter, const unsigned char* row, const unsigned char* previous,
+                  std::size_t row_bytes, std::size_t bpp, unsigned char* out) {
+  if (filter == PngFilter::Adaptive) return adaptive(applyFast, row, previous, row_bytes, bpp, out);
+  applyFast(typeOf(filter), row, previous, row_bytes, bpp, out);
 }
 
 }  // namespace tessera

@@ -15,7 +15,7 @@ namespace tessera {
 // PngFilter::Adaptive picks, per row, the type whose output has the least
 // sum of absolute values (as signed bytes): libpng's heuristic.
 // None, Sub and Up (the CLI's default) run as plain byte loops the compiler
-// vectorizes; Average and Paeth, and the adaptive choice, pixel by pixel.
+// vectorizes, in the adaptive choice too; Average and Paeth byte by byte.
 void filterPngRow(PngFilter filter, const unsigned char* row, const unsigned char* previous,
                   std::size_t row_bytes, std::size_t bpp, unsigned char* out);
 

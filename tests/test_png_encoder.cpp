@@ -91,8 +91,9 @@ Decoded readPng(const fs::path& path) {
   return out;
 }
 
-// The fast filters (None, Sub, Up without the per-byte switch) give the
-// reference loop's bytes, for every row length, pixel size and first row.
+// The fast filters (None, Sub, Up without the per-byte switch, alone and in
+// the adaptive choice) give the reference loop's bytes, for every row
+// length, pixel size and first row.
 TEST(PngFilterRows, EveryFilterEqualsTheByteByByteReference) {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> byte(0, 255);

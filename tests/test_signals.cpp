@@ -116,7 +116,6 @@ TEST_F(Signals, SigintStopsTheSequenceWith130) {
   EXPECT_GE(checkFrames(), 1u);
 }
 
-
 // A sequence puts each frame in place while the next renders: a signal at
 // any point of that (the first only asks the run to stop) lets the frame in
 // hand go in place whole, and the run stops with the signal's code.
